@@ -61,6 +61,8 @@ class Box {
 
   const Vec<D>& lo() const { return lo_; }
   const Vec<D>& length() const { return L_; }
+  /// lo + length: the (excluded) upper face of the half-open box.
+  const Vec<D>& hi() const { return hi_; }
   Vec<D> centre() const { return lo_ + 0.5 * L_; }
   bool periodic(int d) const { return periodic_[d]; }
   double volume() const { return L_.prod(); }

@@ -163,7 +163,8 @@ class ContactForces {
       for (std::size_t j = i + 1; j < n; ++j) {
         if (p.fixed[i] && p.fixed[j]) continue;
         PairHistory h{};
-        pair<false>(p, box.image(p.x[i] - p.x[j]), i, j, dt, kHistory ? &h : nullptr, p.f.data(), tau, nullptr);
+        pair<false>(normal_, tangential_, p, box.image(p.x[i] - p.x[j]), i, j, dt, kHistory ? &h : nullptr,
+                    p.f.data(), tau, nullptr);
       }
     }
   }
@@ -179,13 +180,22 @@ class ContactForces {
   template <bool Measure>
   void pair_rows(const Particles<D>& p, const Box<D>& box, const NeighbourList<D>& nl, double dt,
                  std::size_t lo, std::size_t hi, Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally) {
-    for (std::size_t i = lo; i < hi; ++i) {
-      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-        PairHistory* h = kHistory ? &history_[k] : nullptr;
-        const std::uint32_t j = nl.partner[k];
-        // the simulation keeps every particle inside the box (general image() in the reference)
-        pair<Measure>(p, box.image_inside(p.x[i], p.x[j]), i, j, dt, h, f, tau, tally);
-      }
+    // Private copies of the box and the laws: the loop stores doubles (forces) through pointers,
+    // and any double the compiler cannot prove private (a member, a referenced object) would be
+    // reloaded after every store.
+    const Box<D> b = box;
+    const Normal normal = normal_;
+    const Tangential tangential = tangential_;
+    const std::uint32_t* const owner = nl.owner.data();
+    const std::uint32_t* const partner = nl.partner.data();
+    PairHistory* const history = history_.data();
+    // One flat loop over the pairs of rows [lo, hi), not a loop per row: rows hold 0-3 pairs, and
+    // the inner loop's unpredictable trip count cost a branch miss per row.
+    for (std::uint32_t k = nl.row_start[lo], end = nl.row_start[hi]; k < end; ++k) {
+      PairHistory* h = kHistory ? history + k : nullptr;
+      const std::uint32_t i = owner[k], j = partner[k];
+      // the simulation keeps every particle inside the box (general image() in the reference)
+      pair<Measure>(normal, tangential, p, b.image_inside(p.x[i], p.x[j]), i, j, dt, h, f, tau, tally);
     }
   }
 
@@ -203,8 +213,10 @@ class ContactForces {
   }
 
   template <bool Measure>
-  BAGNOLD_FORCE_INLINE void pair(const Particles<D>& p, const PairImage<D>& img, std::size_t i, std::size_t j,
-                                 double dt, PairHistory* h, Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally) const {
+  BAGNOLD_FORCE_INLINE static void pair(const Normal& normal_law, const Tangential& tangential_law,
+                                        const Particles<D>& p, const PairImage<D>& img, std::size_t i,
+                                        std::size_t j, double dt, PairHistory* h, Vec<D>* f, AngVec<D>* tau,
+                                        ContactTally<D>* tally) {
     const double r2 = img.r2;
     const double reach = p.radius[i] + p.radius[j];
     if (r2 >= reach * reach) {
@@ -223,7 +235,7 @@ class ContactForces {
     c.dt = dt;
     NormalHistory dummy_n{};
     TangentialHistory dummy_t{};
-    const double fn = normal_.force(c, kHistory ? h->normal : dummy_n);
+    const double fn = normal_law.force(c, kHistory ? h->normal : dummy_n);
     Vec<D> force = fn * c.n;
     if constexpr (kTorque) {
       // Contact point at the middle of the overlap: r_i - delta/2 from i's centre along -n,
@@ -240,7 +252,7 @@ class ContactForces {
       const AngVec<D> w_sum = a_i * p.w[i] + a_j * p.w[j];
       const Vec<D> vc = vrel - cross<D>(w_sum, c.n);
       c.vt = vc - vc.dot(c.n) * c.n;
-      const Vec<D> ft = tangential_.force(c, fn, kHistory ? h->tangential : dummy_t);
+      const Vec<D> ft = tangential_law.force(c, fn, kHistory ? h->tangential : dummy_t);
       force += ft;
       const AngVec<D> n_x_ft = cross<D>(c.n, ft);
       tau[i] -= a_i * n_x_ft;

@@ -45,6 +45,7 @@ class NeighbourList {
 
   std::vector<std::uint32_t> row_start;  ///< size N+1
   std::vector<std::uint32_t> partner;    ///< j of each pair, rows sorted by j
+  std::vector<std::uint32_t> owner;      ///< i of each pair (the row it is in), for flat loops
 
   /// Build from scratch (keeps the previous list so `carry_over` can map pair data).
   void build(const Particles<D>& p, const Box<D>& box) {
@@ -84,6 +85,9 @@ class NeighbourList {
       std::sort(partner.begin() + row_start[i], partner.end());
       row_start[i + 1] = static_cast<std::uint32_t>(partner.size());
     }
+    owner.resize(partner.size());
+    for (std::size_t i = 0; i < n; ++i)
+      std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
     drift_.assign(n, Vec<D>::Zero());
     time_since_build_ = 0.0;
     max_drift_ = 0.0;
@@ -95,7 +99,10 @@ class NeighbourList {
   /// registers: mixing packed and scalar stores of one small vector stalled store forwarding
   /// (a third of the drift pass in perf).
   BAGNOLD_FORCE_INLINE double add_drift(std::size_t i, const double* v, double u_x, double dt) {
-    double* d = drift_[i].data();
+    return add_drift(drift_[i].data(), v, u_x, dt);
+  }
+  /// The same on a raw slot of `drift_data()`, for loops that hoist the array pointer.
+  BAGNOLD_FORCE_INLINE static double add_drift(double* d, const double* v, double u_x, double dt) {
     double sum = 0.0;
     for (int k = 0; k < D; ++k) {
       d[k] += (k == 0 ? v[k] - u_x : v[k]) * dt;
@@ -103,6 +110,8 @@ class NeighbourList {
     }
     return sum;
   }
+  /// D components of particle i's accumulated drift start at drift_data() + D i.
+  double* drift_data() { return drift_.data()->data(); }
   /// Close one step's tracking: the largest |D_i|^2 of its add_drift calls, and the step length.
   void end_track(double max_drift_squared, double dt) {
     max_drift_ = std::sqrt(max_drift_squared);

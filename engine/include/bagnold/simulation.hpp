@@ -194,62 +194,161 @@ class Simulation {
   // velocity Verlet; for dashpots the dt error of the dissipated impulse drops (measured in
   // tests/cpp/test_simulation.cpp). Runs before the box advances: a particle crossing a
   // Lees-Edwards face is re-inserted with the offset of the time it crossed.
-  // Written component by component on raw doubles: with Eigen 3-vectors built piecewise here
-  // the compiler spilled them to the stack and reloaded them packed (store-forwarding stalls).
   // The force and torque accumulators are read here for the last time and zeroed for the
   // contact loop (which is then told not to clear them again).
   void kick_drift_predict() {
-    const double h = 0.5 * dt_;
     const std::size_t n = p_.size();
     v_half_.resize(n);
     if constexpr (kRotation) w_half_.resize(n);
-    const double max_drift2 = max_over_slots(threads_, n, [&](std::size_t i) BAGNOLD_FORCE_INLINE_LAMBDA {
-      double* x = p_.x[i].data();
-      double* v = p_.v[i].data();
-      double* f = p_.f[i].data();
-      const bool free = !p_.fixed[i];
-      const double inv_m = p_.inv_mass[i];
+    DriftPass pass;
+    pass.h = 0.5 * dt_;
+    pass.dt = dt_;
+    for (int k = 0; k < D; ++k) {
+      pass.g[k] = gravity_[k];
+      pass.lo[k] = box_.lo()[k];
+      pass.hi[k] = box_.hi()[k];
+      pass.periodic[k] = box_.periodic(k);
+    }
+    pass.gamma_dot = box_.shear_rate();
+    pass.y_centre = box_.lo()[1] + 0.5 * box_.length()[1];
+    pass.x = p_.x.data()->data();
+    pass.v = p_.v.data()->data();
+    pass.f = p_.f.data()->data();
+    pass.v_half = v_half_.data()->data();
+    pass.drift = nl_.drift_data();
+    pass.inv_mass = p_.inv_mass.data();
+    pass.fixed = p_.fixed.data();
+    if constexpr (kRotation) {
+      pass.w = p_.w.data()->data();
+      pass.tau = p_.tau.data()->data();
+      pass.w_half = w_half_.data()->data();
+      pass.inv_inertia = p_.inv_inertia.data();
+    }
+    wrap_slots_.resize(n);
+    std::size_t n_wrap = 0;
+    double max_drift2 = 0.0;
+    if (threads_ <= 1) {
+      max_drift2 = drift_slots(pass, 0, n, wrap_slots_.data(), n_wrap);
+    } else {
+      // each thread notes its wrapped slots in its own block of wrap_slots_, starting at its lo
+      std::vector<std::size_t> wrap_count(static_cast<std::size_t>(threads_), 0), wrap_lo(wrap_count);
+#pragma omp parallel num_threads(threads_) reduction(max : max_drift2)
+      {
+        const int team = omp_get_num_threads(), t = omp_get_thread_num();
+        const std::size_t lo = block_begin(n, team, t);
+        wrap_lo[t] = lo;
+        max_drift2 = drift_slots(pass, lo, block_begin(n, team, t + 1), wrap_slots_.data() + lo, wrap_count[t]);
+      }
+      for (int t = 0; t < threads_; ++t) {  // gather the per-thread lists (rarely non-empty)
+        for (std::size_t k = 0; k < wrap_count[t]; ++k) wrap_slots_[n_wrap++] = wrap_slots_[wrap_lo[t] + k];
+      }
+    }
+    nl_.end_track(max_drift2, dt_);
+    // Re-insertion through the faces (Lees-Edwards: x shifted, v_x changed by -/+ gamma_dot L_y),
+    // after the pass: a call inside it would make every value live across the call spill to the
+    // stack on every iteration (all SSE registers are caller-saved). The drift was tracked with
+    // the unwrapped position and velocity; v - u(y) is the same on both sides of a face.
+    for (std::size_t k = 0; k < n_wrap; ++k) {
+      const std::size_t i = wrap_slots_[k];
+      const double vx_before = v_half_[i][0];
+      box_.wrap(p_.x[i], v_half_[i]);
+      p_.v[i][0] += v_half_[i][0] - vx_before;
+    }
+  }
+
+  // Everything the drift pass reads besides the particle arrays, passed by value: the pass
+  // stores doubles through pointers, so any double the compiler cannot prove private (a member,
+  // a captured reference) is reloaded after every store (perf: the pass's top cost).
+  struct DriftPass {
+    double h, dt, gamma_dot, y_centre;
+    double g[D], lo[D], hi[D];
+    bool periodic[D];
+    double* x;
+    double* v;
+    double* f;
+    double* v_half;
+    double* drift;
+    double* w = nullptr;
+    double* tau = nullptr;
+    double* w_half = nullptr;
+    const double* inv_mass;
+    const double* inv_inertia = nullptr;
+    const std::uint8_t* fixed;
+  };
+
+  // The pass over slots [lo, hi); notes slots that left the box in to_wrap[0..n_wrap); returns
+  // the largest |D_i|^2.
+  static double drift_slots(const DriftPass pass, std::size_t lo, std::size_t hi, std::uint32_t* to_wrap,
+                            std::size_t& n_wrap) {
+    const double h = pass.h, dt = pass.dt;
+    double max_drift2 = 0.0;
+    std::size_t wrapped = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      double* __restrict x = pass.x + D * i;
+      double* __restrict v = pass.v + D * i;
+      double* __restrict f = pass.f + D * i;
+      double* __restrict vhalf = pass.v_half + D * i;
+      const bool free = !pass.fixed[i];
+      const double inv_m = pass.inv_mass[i];
       double a[D], vh[D];
+      bool inside = true;
       for (int k = 0; k < D; ++k) {
-        a[k] = free ? f[k] * inv_m + gravity_[k] : 0.0;
+        a[k] = free ? f[k] * inv_m + pass.g[k] : 0.0;
         vh[k] = v[k] + h * a[k];
-        x[k] += vh[k] * dt_;
+        x[k] += vh[k] * dt;
         f[k] = 0.0;
-      }
-      if (!box_.inside(p_.x[i])) {
-        Vec<D> wrapped_v;
-        for (int k = 0; k < D; ++k) wrapped_v[k] = vh[k];
-        box_.wrap(p_.x[i], wrapped_v);
-        for (int k = 0; k < D; ++k) vh[k] = wrapped_v[k];
-      }
-      double* vhalf = v_half_[i].data();
-      for (int k = 0; k < D; ++k) {
         vhalf[k] = vh[k];
         v[k] = vh[k] + h * a[k];  // v*; fixed particles: a = 0, v unchanged
+        inside = inside && (!pass.periodic[k] || (x[k] >= pass.lo[k] && x[k] < pass.hi[k]));
       }
+      if (!inside) [[unlikely]] to_wrap[wrapped++] = static_cast<std::uint32_t>(i);
       if constexpr (kRotation) {
-        AngVec<D>& tau = p_.tau[i];
-        if (free) {
-          const AngVec<D> dw = h * p_.inv_inertia[i] * tau;
-          w_half_[i] = p_.w[i] + dw;
-          p_.w[i] = w_half_[i] + dw;
-        } else {
-          w_half_[i] = p_.w[i];
+        constexpr int A = kAngDim<D>;
+        double* __restrict w = pass.w + A * i;
+        double* __restrict tau = pass.tau + A * i;
+        double* __restrict wh = pass.w_half + A * i;
+        const double c = free ? h * pass.inv_inertia[i] : 0.0;  // fixed: w prescribed, unchanged
+        for (int k = 0; k < A; ++k) {
+          const double dw = c * tau[k];
+          wh[k] = w[k] + dw;
+          w[k] = wh[k] + dw;
+          tau[k] = 0.0;
         }
-        tau.setZero();
       }
-      return nl_.add_drift(i, vh, box_.streaming_speed(x[1]), dt_);
-    });
-    nl_.end_track(max_drift2, dt_);
+      const double u_x = pass.gamma_dot * (x[1] - pass.y_centre);
+      max_drift2 = std::max(max_drift2, NeighbourList<D>::add_drift(pass.drift + D * i, vh, u_x, dt));
+    }
+    n_wrap = wrapped;
+    return max_drift2;
   }
 
   // Step 6 for slots [lo, hi), run by the contact loop as soon as their forces are complete.
-  void correct_slots(std::size_t lo, std::size_t hi) {
+  // dt/2 and g are copied to locals so the stores below cannot force their reload (see DriftPass).
+  BAGNOLD_FORCE_INLINE void correct_slots(std::size_t lo, std::size_t hi) {
     const double h = 0.5 * dt_;
+    double g[D];
+    for (int k = 0; k < D; ++k) g[k] = gravity_[k];
+    const std::uint8_t* const fixed = p_.fixed.data();
+    const double* const inv_mass = p_.inv_mass.data();
+    const double* const f = p_.f.data()->data();
+    const double* const vh = v_half_.data()->data();
+    double* const v = p_.v.data()->data();
     for (std::size_t i = lo; i < hi; ++i) {
-      if (p_.fixed[i]) continue;
-      p_.v[i] = v_half_[i] + h * (p_.f[i] * p_.inv_mass[i] + gravity_);
-      if constexpr (kRotation) p_.w[i] = w_half_[i] + h * p_.inv_inertia[i] * p_.tau[i];
+      if (fixed[i]) continue;
+      const double inv_m = inv_mass[i];
+      for (int k = 0; k < D; ++k) v[D * i + k] = vh[D * i + k] + h * (f[D * i + k] * inv_m + g[k]);
+    }
+    if constexpr (kRotation) {
+      constexpr int A = kAngDim<D>;
+      const double* const inv_inertia = p_.inv_inertia.data();
+      const double* const tau = p_.tau.data()->data();
+      const double* const wh = w_half_.data()->data();
+      double* const w = p_.w.data()->data();
+      for (std::size_t i = lo; i < hi; ++i) {
+        if (fixed[i]) continue;
+        const double c = h * inv_inertia[i];
+        for (int k = 0; k < A; ++k) w[A * i + k] = wh[A * i + k] + c * tau[A * i + k];
+      }
     }
   }
 
@@ -266,6 +365,7 @@ class Simulation {
   Vec<D> gravity_;
   std::vector<Vec<D>> v_half_;     ///< v(t + dt/2) of the step in progress
   std::vector<AngVec<D>> w_half_;
+  std::vector<std::uint32_t> wrap_slots_;  ///< slots that left the box this step
   std::int64_t step_ = 0;
   double time_ = 0.0;
   int threads_ = 1;
