@@ -24,17 +24,18 @@ namespace bagnold {
 
 /// Nearest integer to x, rounding halves away from zero, for |x| < 2^62. An inline cast, because the
 /// portable x86-64 baseline has no rounding instruction and std::nearbyint is then a libm call per
-/// pair per step (measured: reports/performance/PROFILE.md). Which way an exact half goes does not
-/// matter here: the neighbour list keeps every pair distance below half a box side.
+/// pair per step (measured: reports/performance/PROFILE.md). copysign, not `x >= 0 ? 0.5 : -0.5`:
+/// GCC compiled the ternary to a branch on the sign of a pair separation, mispredicted half the
+/// time (perf annotate of the contact loop). Which way an exact half goes does not matter here:
+/// the neighbour list keeps every pair distance below half a box side.
 BAGNOLD_FORCE_INLINE double round_half_away(double x) {
-  return static_cast<double>(static_cast<long long>(x + (x >= 0.0 ? 0.5 : -0.5)));
+  return static_cast<double>(static_cast<long long>(x + std::copysign(0.5, x)));
 }
 
 template <int D>
 struct PairImage {
   Vec<D> dr;        ///< x_i - (image of x_j)
   double dvx = 0;   ///< x-velocity of j's image relative to j: subtract from (v_i - v_j)_x
-  int ny = 0;       ///< which y image of j (-1, 0, +1, ...)
   double r2 = 0;    ///< |dr|^2
 };
 
@@ -47,6 +48,7 @@ class Box {
     for (int d = 0; d < D; ++d) {
       if (!(L_[d] > 0.0)) throw std::invalid_argument("box side lengths must be positive");
       inv_L_[d] = 1.0 / L_[d];
+      half_L_[d] = 0.5 * L_[d];
       hi_[d] = lo_[d] + L_[d];
     }
   }
@@ -112,7 +114,6 @@ class Box {
           c[0] -= ny * offset_;
           out.dvx = ny * image_speed();
         }
-        out.ny = static_cast<int>(ny);
       }
     }
     double r2 = 0.0;
@@ -129,23 +130,25 @@ class Box {
   /// the z image follow from two comparisons each, without rounding or branches (the rounding
   /// chain and a branch on it were the top stall of the contact loop). x still rounds, because
   /// the Lees-Edwards shift can take dr_x to (-2 L_x, 2 L_x).
+  /// The comparisons are written as `cond ? value : 0.0`, which GCC turns into a compare mask and
+  /// an AND (three instructions a side); a bool converted to double took ~20 instructions per
+  /// pair and dimension (callgrind of the contact loop).
   BAGNOLD_FORCE_INLINE PairImage<D> image_inside(const Vec<D>& xi, const Vec<D>& xj) const {
     double c[D];
     for (int d = 0; d < D; ++d) c[d] = xi[d] - xj[d];
     PairImage<D> out;
     if (periodic_[1]) {
-      const double ny = static_cast<double>((c[1] > 0.5 * L_[1]) - (c[1] < -0.5 * L_[1]));
+      const double ny = (c[1] > half_L_[1] ? 1.0 : 0.0) - (c[1] < -half_L_[1] ? 1.0 : 0.0);
       c[1] -= ny * L_[1];
       c[0] -= ny * offset_;
       out.dvx = ny * image_speed();
-      out.ny = static_cast<int>(ny);
     }
     double r2 = 0.0;
     for (int d = 0; d < D; ++d) {
       if (d == 0 && periodic_[0]) {
         c[0] -= round_half_away(c[0] * inv_L_[0]) * L_[0];
       } else if (d > 1 && periodic_[d]) {
-        c[d] -= static_cast<double>((c[d] > 0.5 * L_[d]) - (c[d] < -0.5 * L_[d])) * L_[d];
+        c[d] -= (c[d] > half_L_[d] ? L_[d] : 0.0) - (c[d] < -half_L_[d] ? L_[d] : 0.0);
       }
       out.dr[d] = c[d];
       r2 += c[d] * c[d];
@@ -206,6 +209,7 @@ class Box {
   Vec<D> lo_ = Vec<D>::Zero();
   Vec<D> L_ = Vec<D>::Ones();
   Vec<D> inv_L_ = Vec<D>::Ones();
+  Vec<D> half_L_ = Vec<D>::Constant(0.5);
   Vec<D> hi_ = Vec<D>::Ones();  ///< lo + L
   std::array<bool, D> periodic_{};
   double gamma_dot_ = 0.0;

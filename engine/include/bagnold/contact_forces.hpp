@@ -44,6 +44,15 @@ struct NoFinish {
   void operator()(std::size_t, std::size_t) const {}
 };
 
+/// The default velocities of ContactForces::compute: the ones stored in the particles.
+/// (Simulation passes its own, which predicts the end-of-step velocity from stored half-step
+/// values; a velocity source has these two members.)
+template <int D>
+struct StoredVelocity {
+  BAGNOLD_FORCE_INLINE Vec<D> v(const Particles<D>& p, std::size_t i) const { return p.v[i]; }
+  BAGNOLD_FORCE_INLINE AngVec<D> w(const Particles<D>& p, std::size_t i) const { return p.w[i]; }
+};
+
 template <int D, class Normal, class Tangential>
 class ContactForces {
  public:
@@ -104,16 +113,18 @@ class ContactForces {
   /// `threads` is explicit (not OpenMP's global default) so results depend only on arguments.
   /// `finish(lo, hi)` is called once the forces of slots [lo, hi) are complete, by the thread
   /// that owns those slots, inside the same parallel region (Simulation completes the velocity
-  /// update there: one fork-join fewer per step).
-  template <bool Measure, bool Zeroed = false, class Finish = NoFinish>
+  /// update there: one fork-join fewer per step). `vel` gives the velocities the laws see
+  /// (StoredVelocity: p.v and p.w as they are).
+  template <bool Measure, bool Zeroed = false, class Finish = NoFinish, class Velocity = StoredVelocity<D>>
   void compute(Particles<D>& p, const Box<D>& box, const NeighbourList<D>& nl, double dt,
-               ContactTally<D>* tally = nullptr, int threads = 1, const Finish& finish = {}) {
+               ContactTally<D>* tally = nullptr, int threads = 1, const Finish& finish = {},
+               const Velocity& vel = {}) {
     const std::size_t n = p.size();
     AngVec<D>* tau = kTorque ? p.tau.data() : nullptr;
     if (threads <= 1) {  // inline, outside the OpenMP runtime (parallel.hpp says why)
       if (!Zeroed) clear(p.f.data(), tau, 0, n);
-      pair_rows<Measure>(p, box, nl, dt, 0, n, p.f.data(), tau, tally);
-      wall_rows<Measure>(p, dt, 0, n, tally);
+      pair_rows<Measure>(p, box, nl, dt, 0, n, p.f.data(), tau, tally, vel);
+      wall_rows<Measure>(p, dt, 0, n, tally, vel);
       finish(std::size_t{0}, n);
       return;
     }
@@ -131,7 +142,7 @@ class ContactForces {
       // Rows in contiguous blocks; a pair (i, j) writes to i and j, so each thread sums into its
       // own buffer and the buffers are added in thread order below.
       pair_rows<Measure>(p, box, nl, dt, block_begin(n, team, t), block_begin(n, team, t + 1), f, my_tau,
-                         my_tally);
+                         my_tally, vel);
 #pragma omp barrier
       const std::size_t lo = block_begin(n, team, t), hi = block_begin(n, team, t + 1);
       for (std::size_t i = lo; i < hi; ++i) {
@@ -141,7 +152,7 @@ class ContactForces {
         }
       }
       // each particle's wall contacts touch only that particle: no buffers needed
-      wall_rows<Measure>(p, dt, lo, hi, my_tally);
+      wall_rows<Measure>(p, dt, lo, hi, my_tally, vel);
       finish(lo, hi);
     }
     if constexpr (Measure) {
@@ -163,8 +174,8 @@ class ContactForces {
       for (std::size_t j = i + 1; j < n; ++j) {
         if (p.fixed[i] && p.fixed[j]) continue;
         PairHistory h{};
-        pair<false>(normal_, tangential_, p, box.image(p.x[i] - p.x[j]), i, j, dt, kHistory ? &h : nullptr,
-                    p.f.data(), tau, nullptr);
+        pair<false>(normal_, tangential_, StoredVelocity<D>{}, p, box.image(p.x[i] - p.x[j]), i, j, dt,
+                    kHistory ? &h : nullptr, p.f.data(), tau, nullptr);
       }
     }
   }
@@ -177,9 +188,10 @@ class ContactForces {
     }
   }
 
-  template <bool Measure>
+  template <bool Measure, class Velocity>
   void pair_rows(const Particles<D>& p, const Box<D>& box, const NeighbourList<D>& nl, double dt,
-                 std::size_t lo, std::size_t hi, Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally) {
+                 std::size_t lo, std::size_t hi, Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally,
+                 const Velocity velocity) {
     // Private copies of the box and the laws: the loop stores doubles (forces) through pointers,
     // and any double the compiler cannot prove private (a member, a referenced object) would be
     // reloaded after every store.
@@ -195,26 +207,27 @@ class ContactForces {
       PairHistory* h = kHistory ? history + k : nullptr;
       const std::uint32_t i = owner[k], j = partner[k];
       // the simulation keeps every particle inside the box (general image() in the reference)
-      pair<Measure>(normal, tangential, p, b.image_inside(p.x[i], p.x[j]), i, j, dt, h, f, tau, tally);
+      pair<Measure>(normal, tangential, velocity, p, b.image_inside(p.x[i], p.x[j]), i, j, dt, h, f, tau, tally);
     }
   }
 
-  template <bool Measure>
-  void wall_rows(Particles<D>& p, double dt, std::size_t lo, std::size_t hi, ContactTally<D>* tally) {
+  template <bool Measure, class Velocity>
+  void wall_rows(Particles<D>& p, double dt, std::size_t lo, std::size_t hi, ContactTally<D>* tally,
+                 const Velocity& vel) {
     if (walls_.empty()) return;
     const std::size_t n = p.size();
     for (std::size_t i = lo; i < hi; ++i) {
       if (p.fixed[i]) continue;
       for (std::size_t w = 0; w < walls_.size(); ++w) {
         PairHistory* h = kHistory ? &wall_history_[w * n + i] : nullptr;
-        wall<Measure>(p, i, walls_[w], dt, h, tally);
+        wall<Measure>(p, vel, i, walls_[w], dt, h, tally);
       }
     }
   }
 
-  template <bool Measure>
+  template <bool Measure, class Velocity>
   BAGNOLD_FORCE_INLINE static void pair(const Normal& normal_law, const Tangential& tangential_law,
-                                        const Particles<D>& p, const PairImage<D>& img, std::size_t i,
+                                        const Velocity& vel, const Particles<D>& p, const PairImage<D>& img, std::size_t i,
                                         std::size_t j, double dt, PairHistory* h, Vec<D>* f, AngVec<D>* tau,
                                         ContactTally<D>* tally) {
     const double r2 = img.r2;
@@ -227,7 +240,7 @@ class ContactForces {
     ContactKinematics<D> c;
     c.n = img.dr * (1.0 / dist);  // one division, not three
     c.overlap = reach - dist;
-    Vec<D> vrel = p.v[i] - p.v[j];
+    Vec<D> vrel = vel.v(p, i) - vel.v(p, j);
     vrel[0] -= img.dvx;
     c.overlap_rate = -vrel.dot(c.n);
     c.m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
@@ -249,7 +262,7 @@ class ContactForces {
       //   tau_i += arm_i x ft = -a_i (n x ft),  tau_j -= arm_j x ft = -a_j (n x ft).
       const double a_i = p.radius[i] - 0.5 * c.overlap;
       const double a_j = p.radius[j] - 0.5 * c.overlap;
-      const AngVec<D> w_sum = a_i * p.w[i] + a_j * p.w[j];
+      const AngVec<D> w_sum = a_i * vel.w(p, i) + a_j * vel.w(p, j);
       const Vec<D> vc = vrel - cross<D>(w_sum, c.n);
       c.vt = vc - vc.dot(c.n) * c.n;
       const Vec<D> ft = tangential_law.force(c, fn, kHistory ? h->tangential : dummy_t);
@@ -268,8 +281,8 @@ class ContactForces {
     }
   }
 
-  template <bool Measure>
-  void wall(Particles<D>& p, std::size_t i, const PlaneWall<D>& w, double dt, PairHistory* h,
+  template <bool Measure, class Velocity>
+  void wall(Particles<D>& p, const Velocity& vel, std::size_t i, const PlaneWall<D>& w, double dt, PairHistory* h,
             ContactTally<D>* tally) const {
     const double gap = (p.x[i] - w.point).dot(w.normal);
     if (gap >= p.radius[i]) {
@@ -279,7 +292,7 @@ class ContactForces {
     ContactKinematics<D> c;
     c.n = w.normal;
     c.overlap = p.radius[i] - gap;
-    const Vec<D> vrel = p.v[i] - w.velocity;
+    const Vec<D> vrel = vel.v(p, i) - w.velocity;
     c.overlap_rate = -vrel.dot(c.n);
     c.m_eff = p.mass[i];
     c.r_eff = p.radius[i];
@@ -290,7 +303,7 @@ class ContactForces {
     Vec<D> force = fn * c.n;
     if constexpr (kTorque) {
       const Vec<D> arm = -p.radius[i] * c.n;
-      const Vec<D> vc = vrel + cross<D>(p.w[i], arm);
+      const Vec<D> vc = vrel + cross<D>(vel.w(p, i), arm);
       c.vt = vc - vc.dot(c.n) * c.n;
       const Vec<D> ft = tangential_.force(c, fn, kHistory ? h->tangential : dummy_t);
       force += ft;

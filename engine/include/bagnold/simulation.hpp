@@ -146,10 +146,11 @@ class Simulation {
     box_.advance(dt_);
     if (nl_.needs_rebuild(box_)) rebuild();
     const auto correct = [this](std::size_t lo, std::size_t hi) { correct_slots(lo, hi); };
+    const PredictedVelocity vel = predicted_velocity();
     if (tally) {
-      forces_.template compute<true, true>(p_, box_, nl_, dt_, tally, threads_, correct);
+      forces_.template compute<true, true>(p_, box_, nl_, dt_, tally, threads_, correct, vel);
     } else {
-      forces_.template compute<false, true>(p_, box_, nl_, dt_, nullptr, threads_, correct);
+      forces_.template compute<false, true>(p_, box_, nl_, dt_, nullptr, threads_, correct, vel);
     }
     ++step_;
     time_ += dt_;
@@ -184,22 +185,21 @@ class Simulation {
   int threads() const { return threads_; }
 
  private:
-  // Steps 1, 2 and 4 (tracking) of the header, and the prediction of step 5, in one pass over
-  // the particles (five passes before: 25 % of a 1000-sphere run's instructions):
+  // Steps 1, 2 and 4 (tracking) of the header in one pass over the particles (five passes
+  // before: 25 % of a 1000-sphere run's instructions):
   //   v_half = v + dt/2 a(t),  x += v_half dt (wrapped only if it left the box),
-  //   D_i += (v_half - u(x)) dt,  v = v* = v_half + dt/2 a(t)  (what the contact loop sees).
-  // Velocity-dependent forces are evaluated at the predicted end-of-step velocity v* rather than
-  // at the half-step velocity; `correct` then gives exactly the velocity-Verlet
+  //   D_i += (v_half - u(x)) dt;  p.v holds v_half until the correction.
+  // The contact loop sees the predicted end-of-step velocity v* = v_half + dt/2 a(t) rather than
+  // the half-step velocity (PredictedVelocity computes it from f(t), kept in f_old_, only for the
+  // touching pairs that need it); `correct` then gives exactly the velocity-Verlet
   // v(t+dt) = v_half + dt/2 a(t+dt). For position-only forces the trajectory is that of plain
   // velocity Verlet; for dashpots the dt error of the dissipated impulse drops (measured in
   // tests/cpp/test_simulation.cpp). Runs before the box advances: a particle crossing a
   // Lees-Edwards face is re-inserted with the offset of the time it crossed.
-  // The force and torque accumulators are read here for the last time and zeroed for the
-  // contact loop (which is then told not to clear them again).
+  // After the pass f(t), tau(t) move to f_old_, tau_old_ (a swap) and the accumulators are
+  // cleared with memset, for the contact loop (which is then told not to clear them again).
   void kick_drift_predict() {
     const std::size_t n = p_.size();
-    v_half_.resize(n);
-    if constexpr (kRotation) w_half_.resize(n);
     DriftPass pass;
     pass.h = 0.5 * dt_;
     pass.dt = dt_;
@@ -214,14 +214,12 @@ class Simulation {
     pass.x = p_.x.data()->data();
     pass.v = p_.v.data()->data();
     pass.f = p_.f.data()->data();
-    pass.v_half = v_half_.data()->data();
     pass.drift = nl_.drift_data();
     pass.inv_mass = p_.inv_mass.data();
     pass.fixed = p_.fixed.data();
     if constexpr (kRotation) {
       pass.w = p_.w.data()->data();
       pass.tau = p_.tau.data()->data();
-      pass.w_half = w_half_.data()->data();
       pass.inv_inertia = p_.inv_inertia.data();
     }
     wrap_slots_.resize(n);
@@ -248,11 +246,15 @@ class Simulation {
     // after the pass: a call inside it would make every value live across the call spill to the
     // stack on every iteration (all SSE registers are caller-saved). The drift was tracked with
     // the unwrapped position and velocity; v - u(y) is the same on both sides of a face.
-    for (std::size_t k = 0; k < n_wrap; ++k) {
-      const std::size_t i = wrap_slots_[k];
-      const double vx_before = v_half_[i][0];
-      box_.wrap(p_.x[i], v_half_[i]);
-      p_.v[i][0] += v_half_[i][0] - vx_before;
+    for (std::size_t k = 0; k < n_wrap; ++k) box_.wrap(p_.x[wrap_slots_[k]], p_.v[wrap_slots_[k]]);
+    // f(t) is still needed for v*; the accumulators start from zero (memset: vector stores).
+    f_old_.resize(n);
+    std::swap(p_.f, f_old_);
+    std::memset(static_cast<void*>(p_.f.data()->data()), 0, n * sizeof(Vec<D>));
+    if constexpr (kRotation) {
+      tau_old_.resize(n);
+      std::swap(p_.tau, tau_old_);
+      std::memset(static_cast<void*>(p_.tau.data()->data()), 0, n * sizeof(AngVec<D>));
     }
   }
 
@@ -265,12 +267,10 @@ class Simulation {
     bool periodic[D];
     double* x;
     double* v;
-    double* f;
-    double* v_half;
+    const double* f;
     double* drift;
     double* w = nullptr;
-    double* tau = nullptr;
-    double* w_half = nullptr;
+    const double* tau = nullptr;
     const double* inv_mass;
     const double* inv_inertia = nullptr;
     const std::uint8_t* fixed;
@@ -286,34 +286,25 @@ class Simulation {
     for (std::size_t i = lo; i < hi; ++i) {
       double* __restrict x = pass.x + D * i;
       double* __restrict v = pass.v + D * i;
-      double* __restrict f = pass.f + D * i;
-      double* __restrict vhalf = pass.v_half + D * i;
+      const double* __restrict f = pass.f + D * i;
       const bool free = !pass.fixed[i];
       const double inv_m = pass.inv_mass[i];
-      double a[D], vh[D];
+      double vh[D];
       bool inside = true;
       for (int k = 0; k < D; ++k) {
-        a[k] = free ? f[k] * inv_m + pass.g[k] : 0.0;
-        vh[k] = v[k] + h * a[k];
+        const double a = free ? f[k] * inv_m + pass.g[k] : 0.0;
+        vh[k] = v[k] + h * a;
+        v[k] = vh[k];
         x[k] += vh[k] * dt;
-        f[k] = 0.0;
-        vhalf[k] = vh[k];
-        v[k] = vh[k] + h * a[k];  // v*; fixed particles: a = 0, v unchanged
         inside = inside && (!pass.periodic[k] || (x[k] >= pass.lo[k] && x[k] < pass.hi[k]));
       }
       if (!inside) [[unlikely]] to_wrap[wrapped++] = static_cast<std::uint32_t>(i);
       if constexpr (kRotation) {
         constexpr int A = kAngDim<D>;
         double* __restrict w = pass.w + A * i;
-        double* __restrict tau = pass.tau + A * i;
-        double* __restrict wh = pass.w_half + A * i;
+        const double* __restrict tau = pass.tau + A * i;
         const double c = free ? h * pass.inv_inertia[i] : 0.0;  // fixed: w prescribed, unchanged
-        for (int k = 0; k < A; ++k) {
-          const double dw = c * tau[k];
-          wh[k] = w[k] + dw;
-          w[k] = wh[k] + dw;
-          tau[k] = 0.0;
-        }
+        for (int k = 0; k < A; ++k) w[k] += c * tau[k];
       }
       const double u_x = pass.gamma_dot * (x[1] - pass.y_centre);
       max_drift2 = std::max(max_drift2, NeighbourList<D>::add_drift(pass.drift + D * i, vh, u_x, dt));
@@ -322,8 +313,46 @@ class Simulation {
     return max_drift2;
   }
 
-  // Step 6 for slots [lo, hi), run by the contact loop as soon as their forces are complete.
-  // dt/2 and g are copied to locals so the stores below cannot force their reload (see DriftPass).
+  // The velocities the contact laws see during a step: v* = v_half + dt/2 a(t) and
+  // w* = w_half + dt/2 tau(t)/I, from the half-step values in the particles and the previous
+  // step's forces (kick_drift_predict says why). Fixed particles: their prescribed velocity.
+  // Held by value in the contact loop (its doubles stay in registers).
+  struct PredictedVelocity {
+    const double* f_old;
+    const double* tau_old;
+    double h;
+    double g[D];
+    BAGNOLD_FORCE_INLINE Vec<D> v(const Particles<D>& p, std::size_t i) const {
+      if (p.fixed[i]) return p.v[i];
+      const double inv_m = p.inv_mass[i];
+      const double* vh = p.v[i].data();
+      Vec<D> out;
+      for (int k = 0; k < D; ++k) out[k] = vh[k] + h * (f_old[D * i + k] * inv_m + g[k]);
+      return out;
+    }
+    BAGNOLD_FORCE_INLINE AngVec<D> w(const Particles<D>& p, std::size_t i) const {
+      constexpr int A = kAngDim<D>;
+      if (p.fixed[i]) return p.w[i];
+      const double c = h * p.inv_inertia[i];
+      const double* wh = p.w[i].data();
+      AngVec<D> out;
+      for (int k = 0; k < A; ++k) out[k] = wh[k] + c * tau_old[A * i + k];
+      return out;
+    }
+  };
+
+  PredictedVelocity predicted_velocity() const {
+    PredictedVelocity pv;
+    pv.f_old = f_old_.data()->data();
+    pv.tau_old = kRotation ? tau_old_.data()->data() : nullptr;
+    pv.h = 0.5 * dt_;
+    for (int k = 0; k < D; ++k) pv.g[k] = gravity_[k];
+    return pv;
+  }
+
+  // Step 6 for slots [lo, hi), run by the contact loop as soon as their forces are complete:
+  // v(t+dt) = v_half + dt/2 a(t+dt), in place (p.v holds v_half). dt/2 and g are copied to locals
+  // so the stores below cannot force their reload (see DriftPass).
   BAGNOLD_FORCE_INLINE void correct_slots(std::size_t lo, std::size_t hi) {
     const double h = 0.5 * dt_;
     double g[D];
@@ -331,23 +360,21 @@ class Simulation {
     const std::uint8_t* const fixed = p_.fixed.data();
     const double* const inv_mass = p_.inv_mass.data();
     const double* const f = p_.f.data()->data();
-    const double* const vh = v_half_.data()->data();
     double* const v = p_.v.data()->data();
     for (std::size_t i = lo; i < hi; ++i) {
       if (fixed[i]) continue;
       const double inv_m = inv_mass[i];
-      for (int k = 0; k < D; ++k) v[D * i + k] = vh[D * i + k] + h * (f[D * i + k] * inv_m + g[k]);
+      for (int k = 0; k < D; ++k) v[D * i + k] += h * (f[D * i + k] * inv_m + g[k]);
     }
     if constexpr (kRotation) {
       constexpr int A = kAngDim<D>;
       const double* const inv_inertia = p_.inv_inertia.data();
       const double* const tau = p_.tau.data()->data();
-      const double* const wh = w_half_.data()->data();
       double* const w = p_.w.data()->data();
       for (std::size_t i = lo; i < hi; ++i) {
         if (fixed[i]) continue;
         const double c = h * inv_inertia[i];
-        for (int k = 0; k < A; ++k) w[A * i + k] = wh[A * i + k] + c * tau[A * i + k];
+        for (int k = 0; k < A; ++k) w[A * i + k] += c * tau[A * i + k];
       }
     }
   }
@@ -363,8 +390,8 @@ class Simulation {
   Forces forces_;
   double dt_;
   Vec<D> gravity_;
-  std::vector<Vec<D>> v_half_;     ///< v(t + dt/2) of the step in progress
-  std::vector<AngVec<D>> w_half_;
+  std::vector<Vec<D>> f_old_;      ///< f(t) during the step to t + dt (for v*)
+  std::vector<AngVec<D>> tau_old_;
   std::vector<std::uint32_t> wrap_slots_;  ///< slots that left the box this step
   std::int64_t step_ = 0;
   double time_ = 0.0;
