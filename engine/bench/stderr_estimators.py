@@ -157,3 +157,29 @@ def extrapolated(x, min_blocks=4, fit_levels=4, floor="first", weights="mean", d
     if dof_rule == "last":
         return math.sqrt(se_inf2), nb[-1] - 1
     return math.sqrt(se_inf2), max(dof, nb[-1] - 1)
+
+
+def engine_rule(x, min_blocks=4):
+    """Mirror of block_average.cpp after this calibration (2-level extrapolation in 1/B, B = 2^l):
+    returns (se, dof); tau and plateau as in the C++ are in engine_rule_full."""
+    r = engine_rule_full(x, min_blocks)
+    return r["se"], r["dof"]
+
+
+def engine_rule_full(x, min_blocks=4):
+    x = np.asarray(x, float)
+    lv = [b for b in levels(x) if b.size >= 2]
+    last = 0
+    while last + 1 < len(lv) and lv[last + 1].size >= min_blocks:
+        last += 1
+    if last == 0 or lv[last].size < min_blocks:
+        return {"se": naive_se(lv[0]), "dof": lv[0].size - 1, "tau": 0.0, "plateau": False}
+    s_long, s_short = naive_se(lv[last]) ** 2, naive_se(lv[last - 1]) ** 2
+    b_long = float(2 ** last)
+    a = 2 * s_long - s_short
+    se2, tau = s_short, 0.0
+    if a > 0:
+        tau = max(0.0, b_long * (s_long - s_short) / a)
+        se2 = max(s_short, a / max(1 - tau / x.size, 0.5))
+    return {"se": math.sqrt(se2), "dof": lv[last].size - 1, "tau": tau,
+            "plateau": se2 <= 2 * s_short}

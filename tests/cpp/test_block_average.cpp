@@ -14,8 +14,8 @@ using namespace bagnold;
 namespace {
 
 // Stationary AR(1): x_{n+1} = phi x_n + sqrt(1 - phi^2) xi, unit variance, x_0 ~ N(0, 1).
-std::vector<double> ar1(double phi, std::size_t n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+// Integrated correlation time tau_int = (1 + phi) / (2 (1 - phi)) samples.
+std::vector<double> ar1(double phi, std::size_t n, std::mt19937_64& rng) {
   std::normal_distribution<double> xi(0.0, 1.0);
   std::vector<double> x(n);
   x[0] = xi(rng);
@@ -24,55 +24,100 @@ std::vector<double> ar1(double phi, std::size_t n, std::uint64_t seed) {
   return x;
 }
 
-// Analytic SE of the mean of N samples of unit-variance AR(1), for N >> correlation time:
-// Var(mean) = (1/N) (1 + phi) / (1 - phi). The finite-N correction, -2 phi / (N (1 - phi)^2)
-// relative to the leading term's numerator, is 0.3 % of the variance at phi = 0.9, N = 2^16.
-double ar1_se(double phi, std::size_t n) {
-  return std::sqrt((1.0 + phi) / (1.0 - phi) / static_cast<double>(n));
+double phi_for_tau(double tau_int) { return (2.0 * tau_int - 1.0) / (2.0 * tau_int + 1.0); }
+
+// Exact sd of the mean of n unit-variance AR(1) samples: Var = (1 + 2 sum_k (1 - k/n) phi^k) / n.
+double ar1_true_se(double phi, std::size_t n) {
+  double s = 1.0, p = 1.0;
+  for (std::size_t k = 1; k < n; ++k) {
+    p *= phi;
+    s += 2.0 * (1.0 - static_cast<double>(k) / static_cast<double>(n)) * p;
+  }
+  return std::sqrt(s / static_cast<double>(n));
 }
 
-// Relative uncertainty of the SE at the chosen level, dSE/SE = 1/sqrt(2 (n_blocks - 1)).
-double relative_se_uncertainty(const BlockEstimate& b) {
-  return 1.0 / std::sqrt(2.0 * (static_cast<double>(b.n_blocks) - 1.0));
+struct Replicas {
+  double rms_se_over_true = 0.0;  ///< sqrt(mean SE^2) / exact sd of the mean
+  double t_coverage = 0.0;        ///< fraction with |mean - 0| < t(dof) SE at the 2-sigma level
+  double plateau_fraction = 0.0;
+};
+
+// Student-t quantiles at the two-sided probability of +-2 sigma (0.9545), from
+// scipy.stats.t.ppf(0.97725, dof); the series below all end at n_L = 4 blocks (dof 3) or,
+// for the 2^16 ones, also dof 3 (65536 / 16384).
+double t_quantile_2sigma(double dof) {
+  if (dof == 3.0) return 3.3068;
+  ADD_FAILURE() << "no t quantile tabulated for dof " << dof;
+  return 2.0;
+}
+
+Replicas replicas(double phi, std::size_t n, std::size_t count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const double true_se = ar1_true_se(phi, n);
+  double se2 = 0.0;
+  std::size_t covered = 0, plateaus = 0;
+  for (std::size_t r = 0; r < count; ++r) {
+    const BlockEstimate b = block_average(ar1(phi, n, rng));
+    se2 += b.std_error * b.std_error;
+    if (std::abs(b.mean) < t_quantile_2sigma(b.dof) * b.std_error) ++covered;
+    if (b.plateau) ++plateaus;
+  }
+  const double c = static_cast<double>(count);
+  return {std::sqrt(se2 / c) / true_se, covered / c, plateaus / c};
 }
 
 }  // namespace
 
-TEST(BlockAverage, Ar1StandardErrorMatchesAnalytic) {
-  const double phi = 0.9;
-  const std::size_t n = std::size_t{1} << 16;
-  const auto x = ar1(phi, n, 20261213);
-  const BlockEstimate b = block_average(x);
-  const double expected = ar1_se(phi, n);
-  EXPECT_TRUE(b.plateau);
-  // 15 % is about 3 times the relative uncertainty of the SE at the chosen level (here <= 5 %,
-  // i.e. >= 200 blocks) plus the few-% low bias left at the plateau's first block size
-  // (relative bias of SE^2 at block size B is 2 phi / (B (1 - phi^2)), 3.7 % of SE at B = 128).
-  // The first assertion guarantees the 15 % test is not met by a level too noisy to mean anything.
-  EXPECT_LE(3.0 * relative_se_uncertainty(b), 0.15) << "chosen n_blocks = " << b.n_blocks;
-  EXPECT_NEAR(b.std_error / expected, 1.0, 0.15)
-      << "block_size " << b.block_size << ", n_blocks " << b.n_blocks;
-  // The correlation time is ~19 samples, so the naive SE is far too small and the blocking must
-  // have moved well beyond level 0.
-  EXPECT_GE(b.block_size, 32u);
-  EXPECT_LT(b.se_by_level[0], 0.35 * b.std_error);
-  EXPECT_EQ(b.n_blocks, n / b.block_size);
-  EXPECT_NEAR(b.mean, 0.0, 3.0 * expected);
+TEST(BlockAverage, ShortCorrelatedSeriesIsCoveredAtTheStatedLevel) {
+  // tau_int = 100 samples in N = 4096: ~20 independent samples, like T* in our runs (~10-12,
+  // reports/statistics/STDERR_CALIBRATION.md). 1000 replicas: the binomial sd of a coverage near
+  // 0.954 is 0.0066, so 3 sd below nominal is 0.934. Measured with the Python mirror
+  // (engine/bench/stderr_estimators.py engine_rule, 4000 replicas): t-coverage 0.988,
+  // rms SE / true SE 1.16. The former rule (FP plateau, min_blocks 16, z = 2) gave coverage 0.84
+  // and rms SE / true 0.75 here, so both assertions fail with it; an SE scaled by 0.8 gives
+  // rms 0.93 (fails the lower bound), by 1.5 gives 1.75 (fails the upper bound).
+  const Replicas r = replicas(phi_for_tau(100.0), 4096, 1000, 20261214);
+  EXPECT_GE(r.t_coverage, 0.934);
+  // 0.95: the SE must not be small (sd of this 1000-replica rms ratio is ~0.015); 1.35: the
+  // measured 1.16 plus the conservatism the header states (up to ~1.3 at short tau).
+  EXPECT_GE(r.rms_se_over_true, 0.95);
+  EXPECT_LE(r.rms_se_over_true, 1.35);
 }
 
-TEST(BlockAverage, UncorrelatedSeriesNeedsNoBlocking) {
-  const std::size_t n = std::size_t{1} << 16;
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> xi(2.0, 3.0);
-  std::vector<double> x(n);
-  for (auto& v : x) v = xi(rng);
+TEST(BlockAverage, LongSeriesIsConservativeNotSmall) {
+  // phi = 0.9 (tau_int 9.5) and white noise in N = 2^16: the correlation time is short compared
+  // with the 16384-sample blocks, where the rule is conservative by design (header: mirror
+  // measured rms SE / true 1.25 and 1.21 over 300 replicas). 100 replicas: sd of the rms ratio
+  // ~0.05 (SE^2 has 3 dof), so [0.95, 1.45] is the measured values -6 / +4 sd.
+  for (const double phi : {0.9, 0.0}) {
+    const Replicas r = replicas(phi, std::size_t{1} << 16, 100, 77);
+    EXPECT_GE(r.rms_se_over_true, 0.95) << "phi " << phi;
+    EXPECT_LE(r.rms_se_over_true, 1.45) << "phi " << phi;
+    EXPECT_GE(r.t_coverage, 0.954 - 3.0 * 0.021) << "phi " << phi;  // binomial sd over 100: 0.021
+  }
+}
+
+TEST(BlockAverage, PlateauFlagSeparatesShortAndLongCorrelation) {
+  // Mirror, 400 replicas: plateau true for 79 % of white-noise series and 28 % at phi = 0.999
+  // (tau_int ~1000 = N/4). Over 200 replicas the binomial sd is <= 0.035; the bounds are ~3 sd
+  // inside the measured values.
+  EXPECT_GE(replicas(0.0, 4096, 200, 5).plateau_fraction, 0.65);
+  EXPECT_LE(replicas(0.999, 4096, 200, 6).plateau_fraction, 0.45);
+}
+
+TEST(BlockAverage, ReportsTheLastLevelAndItsDof) {
+  std::mt19937_64 rng(3);
+  const auto x = ar1(0.5, 10000, rng);
   const BlockEstimate b = block_average(x);
-  EXPECT_TRUE(b.plateau);
-  EXPECT_LE(b.block_size, 4u);
-  // sigma/sqrt(N) with sigma = 3; 5 % is > 3 relative uncertainties of the SE at block size <= 4
-  // (n_blocks >= 16384, dSE/SE <= 0.6 %) plus the sample-variance noise of level 0.
-  EXPECT_NEAR(b.std_error, 3.0 / std::sqrt(static_cast<double>(n)), 0.05 * 3.0 / 256.0);
-  EXPECT_NEAR(b.mean, 2.0, 4.0 * 3.0 / 256.0);
+  // Last level with >= 4 blocks: 10000 / 2^11 = 4.88 -> 4 blocks of 2048.
+  EXPECT_EQ(b.block_size, 2048u);
+  EXPECT_EQ(b.n_blocks, 4u);
+  EXPECT_EQ(b.dof, 3.0);
+  // Never below the SE of the level before it (8 blocks of 1024), the floor of the rule.
+  EXPECT_GE(b.std_error, b.se_by_level[10]);
+  const BlockEstimate c = block_average(x, 16);
+  EXPECT_EQ(c.n_blocks, 19u);  // 10000 / 512
+  EXPECT_EQ(c.dof, 18.0);
 }
 
 TEST(BlockAverage, ConstantSeriesHasZeroError) {
@@ -81,24 +126,30 @@ TEST(BlockAverage, ConstantSeriesHasZeroError) {
   EXPECT_EQ(b.std_error, 0.0);
   EXPECT_EQ(b.mean, 0.1);
   EXPECT_TRUE(b.plateau);
-  EXPECT_EQ(b.block_size, 1u);
+  EXPECT_EQ(b.n_blocks, 7u);  // 1000 -> 500 -> ... -> 7 blocks of 128
+  EXPECT_EQ(b.block_size, 128u);
 }
 
 TEST(BlockAverage, ShortInputGivesFiniteErrorWithoutPlateau) {
-  // 31 < 2 * 16 samples: only level 0 has >= 16 blocks, nothing to compare it with.
-  const auto x = ar1(0.5, 31, 3);
+  std::mt19937_64 rng(3);
+  // 31 < 2 * 16 samples: only level 0 has >= 16 blocks, nothing to extrapolate from.
+  const auto x = ar1(0.5, 31, rng);
   const BlockEstimate b = block_average(x, 16);
   EXPECT_FALSE(b.plateau);
   EXPECT_TRUE(std::isfinite(b.std_error));
   EXPECT_GT(b.std_error, 0.0);
   EXPECT_EQ(b.block_size, 1u);
   EXPECT_EQ(b.n_blocks, 31u);
+  EXPECT_EQ(b.dof, 30.0);
   EXPECT_DOUBLE_EQ(b.std_error, b.se_by_level[0]);
-  // Fewer samples than min_blocks: still level 0, still flagged.
-  const BlockEstimate c = block_average(std::span(x).first(5), 16);
-  EXPECT_FALSE(c.plateau);
-  EXPECT_TRUE(std::isfinite(c.std_error));
-  EXPECT_EQ(c.n_blocks, 5u);
+  // 7 < 2 * 4 samples with the default, and fewer samples than min_blocks: still level 0, flagged.
+  for (const std::size_t n : {7u, 3u}) {
+    const BlockEstimate c = block_average(std::span(x).first(n));
+    EXPECT_FALSE(c.plateau) << n;
+    EXPECT_TRUE(std::isfinite(c.std_error)) << n;
+    EXPECT_EQ(c.n_blocks, n);
+    EXPECT_DOUBLE_EQ(c.std_error, c.se_by_level[0]) << n;
+  }
 }
 
 TEST(BlockAverage, RejectsUnusableInput) {
@@ -115,38 +166,6 @@ TEST(BlockAverage, RejectsUnusableInput) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("sample 42"), std::string::npos) << e.what();
   }
-}
-
-TEST(BlockAverage, StronglyCorrelatedShortSeriesReportsNoPlateau) {
-  // Correlation time ~2000 samples (phi = 0.999) in only 4096 samples: SE still grows at every
-  // level that has >= 16 blocks, so no plateau can be claimed; the largest SE is returned.
-  const auto x = ar1(0.999, 4096, 11);
-  const BlockEstimate b = block_average(x);
-  EXPECT_FALSE(b.plateau);
-  double largest = 0.0;
-  for (std::size_t l = 0; l < b.se_by_level.size(); ++l)
-    if ((4096u >> l) >= 16u) largest = std::max(largest, b.se_by_level[l]);
-  EXPECT_EQ(b.std_error, largest);
-}
-
-TEST(BlockAverage, CoverageOfTwoStandardErrorsOverReplicas) {
-  // 400 independent AR(1) replicas (phi = 0.9, N = 4096; about 215 independent samples each).
-  // For a Gaussian mean with exact SE, P(|mean| < 2 SE) = 0.954. The binomial spread of the
-  // observed fraction over 400 replicas is 0.011; the estimator itself sits a little below 0.954
-  // (0.926 measured over 5000 other replicas) because the plateau level has only 16-64 blocks
-  // (Student-t tails) and a few-% residual low bias. 0.95 +- 0.04 covers both. With these seeds
-  // the fraction is 0.940; scaling the SE by 0.85 would give 0.875 and fail, so the test catches
-  // an SE too small by 15 %. It is weak against overestimates (1.5 x SE gives 0.990, the edge);
-  // those are caught by the analytic comparison above.
-  const std::size_t replicas = 400, n = 4096;
-  int covered = 0;
-  for (std::size_t r = 0; r < replicas; ++r) {
-    const auto x = ar1(0.9, n, 1000 + r);
-    const BlockEstimate b = block_average(x);
-    if (std::abs(b.mean) < 2.0 * b.std_error) ++covered;
-  }
-  const double fraction = covered / static_cast<double>(replicas);
-  EXPECT_NEAR(fraction, 0.95, 0.04);
 }
 
 TEST(FirstIndexAfter, DropsSamplesBeforeTheTransient) {

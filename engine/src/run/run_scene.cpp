@@ -31,7 +31,7 @@ constexpr std::size_t kListParticlesUpTo = 64;
 
 nlohmann::json to_json(const SteadyValue& v) {
   return {{"mean", v.mean}, {"stderr", v.std_error}, {"block_size", v.block_size},
-          {"n_blocks", v.n_blocks}, {"plateau", v.plateau}};
+          {"n_blocks", v.n_blocks}, {"plateau", v.plateau}, {"dof", v.dof}};
 }
 
 void write_final_state(H5File& h5, const Particles<3>& p, double time, double offset, std::int64_t step) {

@@ -18,7 +18,7 @@ Getter col(std::string_view name) {
 }
 
 SteadyValue from_block(const BlockEstimate& b) {
-  return {b.mean, b.std_error, b.block_size, b.n_blocks, b.plateau};
+  return {b.mean, b.std_error, b.block_size, b.n_blocks, b.plateau, b.dof};
 }
 
 }  // namespace
@@ -52,7 +52,7 @@ SteadyState steady_state(std::span<const ShearSample> samples, const std::string
     std::vector<double> z(a.size());
     for (std::size_t i = 0; i < a.size(); ++i) z[i] = a[i] - r * b[i];
     const BlockEstimate bz = block_average(z);
-    out.values[name] = {r, bz.std_error / std::abs(mb), bz.block_size, bz.n_blocks, bz.plateau};
+    out.values[name] = {r, bz.std_error / std::abs(mb), bz.block_size, bz.n_blocks, bz.plateau, bz.dof};
   };
 
   const Getter pxy = col("p_xy"), pkxy = col("pk_xy");
@@ -86,7 +86,7 @@ SteadyState steady_state(std::span<const ShearSample> samples, const std::string
 
   double worst = 0.0;
   for (const auto& s : kept) worst = std::max(worst, s.get("max_overlap_over_d"));
-  out.values["max_overlap_over_d"] = {worst, 0.0, 0, 0, true};
+  out.values["max_overlap_over_d"] = {worst, 0.0, 0, 0, true, 0.0};
   return out;
 }
 

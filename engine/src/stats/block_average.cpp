@@ -13,7 +13,6 @@ namespace {
 struct Level {
   std::size_t n_blocks;
   double se;
-  double se_uncertainty;
 };
 
 // Naive SE of the mean of `x` (n >= 2), two-pass for accuracy.
@@ -57,43 +56,44 @@ BlockEstimate block_average(std::span<const double> samples, std::size_t min_blo
   std::vector<Level> levels;
   while (x.size() >= 2) {
     const double se = naive_se(x);
-    const double n = static_cast<double>(x.size());
-    levels.push_back({x.size(), se, se / std::sqrt(2.0 * (n - 1.0))});
+    levels.push_back({x.size(), se});
     out.se_by_level.push_back(se);
     const std::size_t half = x.size() / 2;
     for (std::size_t i = 0; i < half; ++i) x[i] = 0.5 * (x[2 * i] + x[2 * i + 1]);
     x.resize(half);
   }
 
-  std::vector<std::size_t> eligible;
-  for (std::size_t l = 0; l < levels.size(); ++l)
-    if (levels[l].n_blocks >= min_blocks) eligible.push_back(l);
-
-  auto choose = [&](std::size_t level, bool plateau) {
-    out.std_error = levels[level].se;
-    out.block_size = std::size_t{1} << level;
-    out.n_blocks = levels[level].n_blocks;
-    out.plateau = plateau;
+  // Levels are ordered by decreasing n_blocks, so the eligible ones are a prefix.
+  std::size_t last = 0;
+  while (last + 1 < levels.size() && levels[last + 1].n_blocks >= min_blocks) ++last;
+  out.block_size = std::size_t{1} << last;
+  out.n_blocks = levels[last].n_blocks;
+  out.dof = static_cast<double>(levels[last].n_blocks) - 1.0;
+  if (last == 0 || levels[last].n_blocks < min_blocks) {
+    // Nothing to extrapolate from: the naive SE, flagged.
+    out.std_error = levels[0].se;
+    out.block_size = 1;
+    out.n_blocks = levels[0].n_blocks;
+    out.dof = static_cast<double>(levels[0].n_blocks) - 1.0;
+    out.plateau = false;
     return out;
-  };
-
-  for (std::size_t j = 0; j + 1 < eligible.size(); ++j) {
-    const Level& cand = levels[eligible[j]];
-    bool agrees = true;
-    for (std::size_t k = j + 1; k < eligible.size() && k <= j + kPlateauWindow; ++k) {
-      const Level& later = levels[eligible[k]];
-      if (std::abs(later.se - cand.se) > later.se_uncertainty) {
-        agrees = false;
-        break;
-      }
-    }
-    if (agrees) return choose(eligible[j], true);
   }
 
-  if (eligible.empty()) return choose(0, false);
-  const auto largest = std::max_element(eligible.begin(), eligible.end(),
-      [&](std::size_t a, std::size_t b) { return levels[a].se < levels[b].se; });
-  return choose(*largest, false);
+  const double se2_long = levels[last].se * levels[last].se;
+  const double se2_short = levels[last - 1].se * levels[last - 1].se;
+  const double b_long = static_cast<double>(out.block_size);
+  const double n = static_cast<double>(samples.size());
+  const double intercept = 2.0 * se2_long - se2_short;
+  double se2 = se2_short;
+  if (intercept > 0.0) {
+    const double tau = std::max(0.0, b_long * (se2_long - se2_short) / intercept);
+    se2 = std::max(se2_short, intercept / std::max(1.0 - tau / n, 0.5));
+  }
+  out.std_error = std::sqrt(se2);
+  // The extrapolation at most doubles the variance of level L-1 (a constant series, SE exactly 0,
+  // passes trivially).
+  out.plateau = se2 <= 2.0 * se2_short;
+  return out;
 }
 
 std::size_t first_index_after(std::span<const double> strain, double transient) {

@@ -22,6 +22,10 @@ struct SteadyValue {
   std::size_t block_size = 0;
   std::size_t n_blocks = 0;
   bool plateau = false;
+  /// Effective degrees of freedom of std_error^2 (stats/block_average.hpp): a "within z standard
+  /// errors" verdict should use the Student-t quantile with this many. 0 = not a statistical
+  /// estimate (e.g. a maximum), where std_error is 0.
+  double dof = 0.0;
 };
 
 struct SteadyState {

@@ -1,32 +1,45 @@
 #pragma once
-// Mean and standard error of a correlated time series by Flyvbjerg-Petersen blocking
-// (H. Flyvbjerg and H. G. Petersen, J. Chem. Phys. 91, 461 (1989)).
+// Mean and standard error of a correlated time series: blocking (H. Flyvbjerg and H. G. Petersen,
+// J. Chem. Phys. 91, 461 (1989)) extrapolated to infinite block length.
 //
 // Level 0 is the series itself; level l+1 averages neighbouring pairs of level l (a trailing odd
-// sample is dropped), so level l holds floor(N / 2^l) blocks of 2^l samples. At every level with
-// n >= 2 blocks the naive standard error of the mean and its own uncertainty are
-//     SE_l = sqrt( sum_i (b_i - mean_l)^2 / (n (n - 1)) ),   dSE_l = SE_l / sqrt(2 (n - 1)).
-// For a positively correlated series SE_l grows with l until the blocks are longer than the
-// correlation time, then stays flat within noise (the plateau); that flat value is the SE.
+// sample is dropped), so level l holds n_l = floor(N / 2^l) blocks of B_l = 2^l samples. At every
+// level with n_l >= 2 the naive standard error of the mean is
+//     SE_l = sqrt( sum_i (b_i - mean_l)^2 / (n_l (n_l - 1)) ).
+// For blocks much longer than an exponential correlation time tau (in samples) its expectation is
+//     E[SE_l^2] = SE^2 (1 - tau / B_l - tau / N)                                           (*)
+// (the tau/B_l term is the correlation inside a block, tau/N the mean subtracted), so a blocked
+// SE approaches the true SE only as 1/B. Our runs keep ~10^4 samples and T* has tau ~ 400-600
+// samples (~10 independent samples per run): no level with 16 or more blocks is long enough,
+// and the former rule (first level agreeing with the next two within their own uncertainty,
+// min_blocks = 16) stated SEs 1.6-2.0 times too small (table below).
 //
-// Choice of level (only levels with at least `min_blocks` blocks take part; fewer blocks give
-// an SE too noisy to trust):
-//   * plateau: the first level l whose SE agrees with each of the next kPlateauWindow (= 2)
-//     eligible levels k within that level's own uncertainty, |SE_k - SE_l| <= dSE_k. The later
-//     levels are the noisier ones, so their uncertainty sets the tolerance. A level with no
-//     eligible successor cannot be tested and is never a plateau.
-//   * no plateau: the largest SE among the eligible levels (the conservative choice), with
-//     plateau = false. Callers should report that flag: the SE is then probably too small
-//     because the series is too short compared with its correlation time.
-// Short input: 2 <= N < 2 * min_blocks leaves at most one eligible level, so plateau = false
-// and the SE is the naive level-0 SE (finite, but blind to correlations). N < 2 throws
-// std::invalid_argument, as do non-finite samples and min_blocks < 2.
+// Rule: L is the last level with n_L >= min_blocks blocks (default 4; its blocks are the longest
+// that still give an SE). Through the points (1/B, SE^2) of levels L-1 and L, (*) is a straight
+// line; its intercept a = 2 SE_L^2 - SE_{L-1}^2 = SE^2 (1 - tau/N) and slope give
+//     tau = B_L (SE_L^2 - SE_{L-1}^2) / a,   SE^2 = a / (1 - tau/N)   (tau/N capped at 1/2),
+// (tau is not reported: when tau << B_L it is noise times B_L),
+// floored at SE_{L-1}^2 (a blocked SE can only be too small, and a noisy SE_L can make a tiny).
+// The result is as noisy as level L: dof = n_L - 1 effective degrees of freedom of SE^2, so a
+// verdict "within z SE" must use the Student-t quantile with dof degrees of freedom (3-6 for
+// min_blocks = 4); the seed spread of SE^2 measured 3-5 dof on the real runs below.
+// plateau is true when the extrapolated SE^2 is at most twice SE_{L-1}^2, i.e. the first-order
+// correction did not carry the estimate; false means the series is probably too short compared
+// with its correlation time. It is a weak flag (the 4-block level is noisy): measured true for
+// 73-79 % of AR(1) series with tau << N, 28 % with tau = N/4 (it only annotates a verdict).
+// Short input: N < 2 min_blocks leaves no level L-1, so the SE is the naive level-0 SE (blind to
+// correlations), dof = N - 1, plateau = false. N < 2 throws std::invalid_argument, as do
+// non-finite samples and min_blocks < 2.
 //
-// Measured on AR(1) series (phi = 0.9, i.e. an integrated correlation time of 19 samples,
-// see tests/cpp/test_block_average.cpp): N = 2^16 gives SE within a few % of the analytic
-// value; N = 4096 (about 215 independent samples, 16-32 blocks at the plateau) gives a
-// coverage P(|mean - mu| < 2 SE) of about 0.93 rather than 0.954, from the residual bias and
-// the Student-t spread of so few blocks.
+// Calibration (reports/statistics/STDERR_CALIBRATION.md; engine/bench/stderr_calibration.py):
+//   estimator          AR(1) N = 9812, tau 1 / 50 / 400 / 1000 samples:     48 seeds, bagnold_scaling base scene:
+//                      rms SE / true SE; coverage of +-t SE (nominal .954)  sd(seed means) / rms SE, 95 % CI
+//   former FP plateau  0.98 / 0.91 / 0.64 / 0.45;  .97 / .92 / .82 / .71     S 1.56 [1.24,1.87]  P 1.91 [1.53,2.30]
+//                                                                           T* 2.04 [1.63,2.45] N1/p 1.34 [1.07,1.61]
+//   this rule          1.32 / 1.28 / 1.22 / 0.91;  1.0 / 1.0 / .98 / .94     S 0.97 [0.78,1.17]  P 1.02 [0.82,1.23]
+//                                                                           T* 1.05 [0.84,1.26] N1/p 0.98 [0.78,1.17]
+// It is conservative (SE ~1.3 x too large) when the correlation time is short compared with the
+// run, the price of using the longest blocks everywhere.
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -35,18 +48,16 @@ namespace bagnold {
 
 struct BlockEstimate {
   double mean = 0.0;          ///< mean of all samples
-  double std_error = 0.0;     ///< standard error of `mean` at the chosen level
-  std::size_t block_size = 1; ///< samples per block at the chosen level (2^level)
-  std::size_t n_blocks = 0;   ///< blocks at the chosen level
-  bool plateau = false;       ///< true if the chosen level is a plateau (see the rule above)
+  double std_error = 0.0;     ///< extrapolated standard error of `mean` (rule above)
+  std::size_t block_size = 1; ///< samples per block at the last level used (2^L)
+  std::size_t n_blocks = 0;   ///< blocks at the last level used (n_L)
+  bool plateau = false;       ///< true if the extrapolation is a first-order correction (rule above)
   std::vector<double> se_by_level;  ///< SE_l for every level with >= 2 blocks, index = level
+  double dof = 0.0;           ///< effective degrees of freedom of std_error^2 (n_L - 1)
 };
 
-/// Number of later levels a plateau candidate must agree with.
-inline constexpr std::size_t kPlateauWindow = 2;
-
 /// Blocking estimate of the mean and its standard error; rule in the header comment.
-BlockEstimate block_average(std::span<const double> samples, std::size_t min_blocks = 16);
+BlockEstimate block_average(std::span<const double> samples, std::size_t min_blocks = 4);
 
 /// Transient-discard rule shared by every average of a run: samples taken at strain < transient
 /// are dropped. Returns the index of the first kept sample (strain.size() if none is kept);
