@@ -114,23 +114,17 @@ def ratio_ci(means: np.ndarray, ses: np.ndarray) -> tuple[float, float, float]:
     return r, lo, hi
 
 
+# The candidates judged in reports/statistics/STDERR_CALIBRATION.md; "engine rule" mirrors
+# block_average.cpp as calibrated (the engine's own summary JSON is compared with it in `analyse`).
 ESTIMATORS = {
-    "FP plateau, min_blocks 16 (old)": lambda x: est.fp_plateau(x, 16),
+    "former rule: FP plateau, min_blocks 16": lambda x: est.fp_plateau(x, 16),
     "FP plateau, min_blocks 4": lambda x: est.fp_plateau(x, 4),
-    "Jonsson, min_blocks 2": lambda x: est.jonsson(x, 2),
-    "Gamma method c=5, Wolff bias corr.": lambda x: est.gamma_method(x, 5.0),
-    "Gamma method c=5, no bias corr.": lambda x: est.gamma_method(x, 5.0, bias_correct=False),
+    "Jonsson automated blocking": lambda x: est.jonsson(x, 2),
+    "Gamma method (Sokal window c=5, Wolff bias corr.)": lambda x: est.gamma_method(x, 5.0),
     "batch means, 8-15 blocks": lambda x: est.fixed_blocks(x, 8),
     "batch means, 4-7 blocks": lambda x: est.fixed_blocks(x, 4),
-    "largest SE, >= 8 blocks": lambda x: est.largest_se(x, 8),
-    "extrap. 3 levels, floor first, mean weights": lambda x: est.extrapolated(x, 4, 3, "first", "mean"),
-    "extrap. 3 levels, floor max, mean weights": lambda x: est.extrapolated(x, 4, 3, "max", "mean"),
-    "extrap. 3 levels, floor first, point weights": lambda x: est.extrapolated(x, 4, 3, "first", "point"),
-    "extrap. 4 levels, floor first, point weights": lambda x: est.extrapolated(x, 4, 4, "first", "point"),
-    "extrap. 2 levels (Richardson), floor first": lambda x: est.extrapolated(x, 4, 2, "first", "mean"),
-    "extrap. 2 levels (Richardson), floor level 0": lambda x: est.extrapolated(x, 4, 2, "level0", "mean"),
-    "extrap. 2 levels (Richardson), >= 8 blocks": lambda x: est.extrapolated(x, 8, 2, "first", "mean"),
-    "extrap. 2 levels (Richardson), no tau/N": lambda x: est.extrapolated(x, 4, 2, "first", "mean", tau_n=False),
+    "1/B line through last 3 levels >= 4 blocks": lambda x: est.extrapolated(x, 4, 3, "first", "mean"),
+    "engine rule: 1/B extrapolation, last 2 levels, >= 4 blocks": lambda x: est.engine_rule(x, 4),
 }
 
 

@@ -174,7 +174,10 @@ def engine_rule_full(x, min_blocks=4):
         last += 1
     if last == 0 or lv[last].size < min_blocks:
         return {"se": naive_se(lv[0]), "dof": lv[0].size - 1, "tau": 0.0, "plateau": False}
-    s_long, s_short = naive_se(lv[last]) ** 2, naive_se(lv[last - 1]) ** 2
+    # Level l uses only n_l 2^l of the N samples (trailing ones dropped): its SE^2 estimates the
+    # variance of a mean over n_l 2^l samples, so it is scaled by n_l 2^l / N.
+    s_long = naive_se(lv[last]) ** 2 * lv[last].size * 2 ** last / x.size
+    s_short = naive_se(lv[last - 1]) ** 2 * lv[last - 1].size * 2 ** (last - 1) / x.size
     b_long = float(2 ** last)
     a = 2 * s_long - s_short
     se2, tau = s_short, 0.0
@@ -183,3 +186,54 @@ def engine_rule_full(x, min_blocks=4):
         se2 = max(s_short, a / max(1 - tau / x.size, 0.5))
     return {"se": math.sqrt(se2), "dof": lv[last].size - 1, "tau": tau,
             "plateau": se2 <= 2 * s_short}
+
+
+def _richardson(lv, l, n):
+    """SE^2 extrapolated from levels l-1 and l (B = 2^l), floored at SE_{l-1}^2; and tau."""
+    s_long, s_short = naive_se(lv[l]) ** 2, naive_se(lv[l - 1]) ** 2
+    a = 2 * s_long - s_short
+    if a <= 0:
+        return s_short, 0.0
+    tau = max(0.0, 2.0 ** l * (s_long - s_short) / a)
+    return max(s_short, a / max(1 - tau / n, 0.5)), tau
+
+
+def adaptive_rule(x, min_blocks=4, c=4.0, pilot_back=1):
+    """Richardson extrapolation at the shortest level whose blocks are >= c tau, tau from the
+    pair of levels (L - pilot_back - 1, L - pilot_back) below the last level L with >= min_blocks."""
+    x = np.asarray(x, float)
+    lv = [b for b in levels(x) if b.size >= 2]
+    last = 0
+    while last + 1 < len(lv) and lv[last + 1].size >= min_blocks:
+        last += 1
+    if last == 0 or lv[last].size < min_blocks:
+        return naive_se(lv[0]), lv[0].size - 1
+    p = max(1, last - pilot_back)
+    _, tau = _richardson(lv, p, x.size)
+    use = last
+    for l in range(1, last + 1):
+        if 2.0 ** l >= c * tau:
+            use = l
+            break
+    se2, _ = _richardson(lv, use, x.size)
+    return math.sqrt(se2), lv[use].size - 1
+
+
+def richardson_variant(x, min_blocks=4, floor_back=1, tau_n=True, floor_fraction=1.0):
+    """2-level extrapolation at the last level L with >= min_blocks blocks, floored at
+    SE_{L - floor_back}^2; tau_n applies the 1/(1 - tau/N) factor."""
+    x = np.asarray(x, float)
+    lv = [b for b in levels(x) if b.size >= 2]
+    last = 0
+    while last + 1 < len(lv) and lv[last + 1].size >= min_blocks:
+        last += 1
+    if last == 0 or lv[last].size < min_blocks:
+        return naive_se(lv[0]), lv[0].size - 1
+    s_long, s_short = naive_se(lv[last]) ** 2, naive_se(lv[last - 1]) ** 2
+    floor = floor_fraction * naive_se(lv[max(0, last - floor_back)]) ** 2
+    a = 2 * s_long - s_short
+    se2 = floor
+    if a > 0:
+        tau = max(0.0, 2.0 ** last * (s_long - s_short) / a)
+        se2 = max(floor, a / max(1 - tau / x.size, 0.5) if tau_n else a)
+    return math.sqrt(se2), lv[last].size - 1

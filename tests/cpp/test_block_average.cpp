@@ -113,8 +113,9 @@ TEST(BlockAverage, ReportsTheLastLevelAndItsDof) {
   EXPECT_EQ(b.block_size, 2048u);
   EXPECT_EQ(b.n_blocks, 4u);
   EXPECT_EQ(b.dof, 3.0);
-  // Never below the SE of the level before it (8 blocks of 1024), the floor of the rule.
-  EXPECT_GE(b.std_error, b.se_by_level[10]);
+  // Never below the SE of the level before it (9 blocks of 1024, scaled to all 10000 samples by
+  // 9216 / 10000), the floor of the rule.
+  EXPECT_GE(b.std_error, b.se_by_level[10] * std::sqrt(9216.0 / 10000.0));
   const BlockEstimate c = block_average(x, 16);
   EXPECT_EQ(c.n_blocks, 19u);  // 10000 / 512
   EXPECT_EQ(c.dof, 18.0);

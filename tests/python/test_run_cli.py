@@ -55,7 +55,7 @@ def test_summary_and_hdf5_follow_the_documented_layout(bagnold_exe, scene, tmp_p
                  "Txx_over_Tyy", "T_rot_star", "mean_overlap_over_d", "max_overlap_over_d",
                  "contacts_per_particle"):
         v = s["steady"][name]
-        assert set(v) >= {"mean", "stderr", "block_size", "n_blocks", "plateau"}, name
+        assert set(v) >= {"mean", "stderr", "block_size", "n_blocks", "plateau", "dof"}, name
         assert np.isfinite(v["mean"]) and v["stderr"] >= 0, name
     # smooth spheres: no rotation at all
     assert s["steady"]["T_rot_star"]["mean"] == 0.0

@@ -1,7 +1,11 @@
 """The generic check kinds (documented in experiments/README.md).
 
 Every comparison accounts for the statistical error: a measured value carries the block-averaged
-stderr from the engine, and differences are tested against z (default 2) combined stderrs.
+stderr from the engine, and differences are tested against k combined stderrs. k is z (default 2)
+for an exactly known stderr; the engine's stderr has few effective degrees of freedom (summary key
+"dof", 3-6 for our runs: engine/include/bagnold/stats/block_average.hpp), so k is the Student-t
+quantile with that many dof at the same two-sided probability as +-z sigma (Welch-Satterthwaite
+dof for a combined stderr). Summaries without "dof" keep k = z.
 Each kind returns scorecard rows; a check never silently evaluates nothing.
 """
 from __future__ import annotations
@@ -11,6 +15,7 @@ from collections import defaultdict
 from typing import Any, Callable
 
 import numpy as np
+from scipy import stats
 
 from .config import Experiment
 from .engine import TheoryError
@@ -21,6 +26,21 @@ E_KEY = "contact.restitution"
 NU_KEY = "particles.solids_fraction"
 
 TheoryFn = Callable[[dict, str, float, float], float]  # (spec, quantity, e, nu) -> value
+
+K_RULE = ("k = z for an exact stderr, else the Student-t quantile at the two-sided probability of "
+          "+-z sigma with the stderr's dof (Welch-Satterthwaite when combined)")
+
+
+def k_factor(z: float, *errors: tuple[float, float | None]) -> float:
+    """Multiplier of the (combined) stderr for a verdict at the confidence of +-z sigma.
+
+    `errors` are (stderr, dof) pairs; dof None means exact (infinite dof). The combined variance
+    sum s_i^2 has Welch-Satterthwaite dof (sum s_i^2)^2 / sum(s_i^4 / dof_i)."""
+    var = sum(s * s for s, _ in errors)
+    denom = sum(s ** 4 / d for s, d in errors if d is not None and d > 0)
+    if var <= 0 or denom <= 0:
+        return z
+    return float(stats.t.ppf(stats.norm.cdf(z), var * var / denom))
 
 
 def make_row(exp: str, check: str, *, value=None, stderr=None, reference=None, reference_stderr=None,
@@ -42,6 +62,9 @@ class _Ctx:
         self.report_only = bool(check.get("report_only", False))
         self.z = check["z"]
         self.tol = check["tolerance"]
+
+    def k(self, *errors: tuple[float, float | None]) -> float:
+        return k_factor(self.z, *errors)
 
     def verdict(self, ok: bool) -> bool | None:
         return None if self.report_only else bool(ok)
@@ -94,7 +117,7 @@ def _num(v) -> float:
 
 def theory_deviation(cx: _Ctx, recs: list[Record]) -> list[dict]:
     spec, q = cx.c["theory"], cx.c["quantity"]
-    rule = f"|value - reference| <= {cx.tol:g}*|reference| + {cx.z:g}*stderr"
+    rule = f"|value - reference| <= {cx.tol:g}*|reference| + k*stderr, z = {cx.z:g}; {K_RULE}"
     rows = []
     for r in recs:
         if not r.ok:
@@ -110,8 +133,11 @@ def theory_deviation(cx: _Ctx, recs: list[Record]) -> list[dict]:
             rows.append(cx.failed(r.id, f"non-finite value {v}, stderr {s} or reference {ref}"))
             continue
         dev = (v - ref) / ref
-        ok = abs(v - ref) <= cx.tol * abs(ref) + cx.z * s
-        note = f"deviation {dev:+.1%} (stderr {s / abs(ref):.1%})"
+        dof = r.dof(q)
+        k = cx.k((s, dof))
+        ok = abs(v - ref) <= cx.tol * abs(ref) + k * s
+        note = f"deviation {dev:+.1%} (stderr {s / abs(ref):.1%}; k = {k:.2f}" + (
+            f", dof {dof:.0f})" if dof else ")")
         if not r.plateau(q):
             note += "; stderr block scan did not reach a plateau"
         rows.append(cx.row(r.id, rule, value=v, stderr=s, reference=ref, deviation=dev,
@@ -122,8 +148,8 @@ def theory_deviation(cx: _Ctx, recs: list[Record]) -> list[dict]:
 def minimum_location(cx: _Ctx, recs: list[Record]) -> list[dict]:
     c, q, xk = cx.c, cx.c["quantity"], cx.c["x"]
     lo, hi = (float(b) for b in c["range"])
-    rule = (f"minimum interior to the sampled {xk} values, both ends above it by > {cx.z:g} combined "
-            f"stderr, and the refined location in [{lo:g}, {hi:g}] +- {cx.z:g}*stderr")
+    rule = (f"minimum interior to the sampled {xk} values, both ends above it by > k combined "
+            f"stderr, and the refined location in [{lo:g}, {hi:g}] +- k*stderr, z = {cx.z:g}; {K_RULE}")
     rows = []
     for part in _partition(recs, xk, c.get("ignore", [])).values():
         part.sort(key=lambda r: _num(r.point.get(xk)))
@@ -143,6 +169,7 @@ def minimum_location(cx: _Ctx, recs: list[Record]) -> list[dict]:
         x = np.array([_num(r.point.get(xk)) for r in part])
         y = np.array([v for v, _ in vals])
         s = np.array([e for _, e in vals])
+        d = [r.dof(q) for r in part]
         if not (np.all(np.isfinite(y)) and np.all(y > 0) and np.all(np.isfinite(s))):
             rows.append(cx.failed(label, f"non-finite or non-positive {q}: {y.tolist()}"))
             continue
@@ -154,10 +181,14 @@ def minimum_location(cx: _Ctx, recs: list[Record]) -> list[dict]:
             xm, xs = _vertex(x[i - 1:i + 2], y[i - 1:i + 2], s[i - 1:i + 2])
         else:
             xm, xs = float(x[i]), 0.0
-        ok = (interior and margin_lo > cx.z and margin_hi > cx.z
-              and lo - cx.z * xs <= xm <= hi + cx.z * xs)
+        k_lo, k_hi = cx.k((s[0], d[0]), (s[i], d[i])), cx.k((s[-1], d[-1]), (s[i], d[i]))
+        # the vertex is resampled from the three points around the minimum: their combined dof
+        k_x = cx.k(*zip(s[i - 1:i + 2], d[i - 1:i + 2])) if interior else cx.z
+        ok = (interior and margin_lo > k_lo and margin_hi > k_hi
+              and lo - k_x * xs <= xm <= hi + k_x * xs)
         note = (f"lowest sampled {q} at {xk}={x[i]:g}; ends above it by {margin_lo:.1f} and "
-                f"{margin_hi:.1f} combined stderr" + ("" if interior else "; minimum at an end"))
+                f"{margin_hi:.1f} combined stderr (k = {k_lo:.2f}, {k_hi:.2f})"
+                + ("" if interior else "; minimum at an end"))
         rows.append(cx.row(label, rule, value=xm, stderr=xs, reference=[lo, hi],
                            reference_source="range stated by the claim", passed=cx.verdict(ok),
                            note=note))
@@ -178,8 +209,8 @@ def _vertex(x: np.ndarray, y: np.ndarray, s: np.ndarray, draws: int = 400) -> tu
     return xm, float(np.std(samples))
 
 
-def _ordered(cx: _Ctx, a, sa, b, sb, sign: float) -> bool:
-    return sign * (a - b) > cx.tol * abs(b) + cx.z * math.hypot(sa, sb)
+def _ordered(cx: _Ctx, a, sa, b, sb, sign: float, da=None, db=None) -> bool:
+    return sign * (a - b) > cx.tol * abs(b) + cx.k((sa, da), (sb, db)) * math.hypot(sa, sb)
 
 
 def monotonic(cx: _Ctx, recs: list[Record]) -> list[dict]:
@@ -188,14 +219,15 @@ def monotonic(cx: _Ctx, recs: list[Record]) -> list[dict]:
     spec = c.get("theory")
     what = f"|{q}/{spec['model']} - 1|" if spec else q
     rule = (f"{what} {c['direction']} in {over}: sign*(value - reference) > {cx.tol:g}*|reference| "
-            f"+ {cx.z:g}*combined stderr (value at the higher {over}, reference at the lower)")
+            f"+ k*combined stderr (value at the higher {over}, reference at the lower), z = {cx.z:g}; "
+            f"{K_RULE}")
 
-    def measure(r: Record) -> tuple[float, float]:
+    def measure(r: Record) -> tuple[float, float, float | None]:
         v, s = r.value(q)
         if spec:
             ref = cx.theory_value(spec, q, r)
-            return abs(v / ref - 1.0), s / abs(ref)
-        return v, s
+            return abs(v / ref - 1.0), s / abs(ref), r.dof(q)
+        return v, s, r.dof(q)
 
     rows = []
     bad = [r.id for r in recs if not r.ok]
@@ -218,28 +250,34 @@ def monotonic(cx: _Ctx, recs: list[Record]) -> list[dict]:
             agg = {}
             for x in xs:
                 ms = [measure(levels[x][k]) for k in common]
-                agg[x] = (float(np.mean([m for m, _ in ms])), math.sqrt(sum(e * e for _, e in ms)) / len(ms))
+                se = math.sqrt(sum(e * e for _, e, _ in ms)) / len(ms)
+                # dof of the mean's stderr: Welch-Satterthwaite over the points (None if exact)
+                kd = [(e, dd) for _, e, dd in ms]
+                den = sum(e ** 4 / dd for e, dd in kd if dd)
+                dof = (sum(e * e for e, _ in kd) ** 2 / den) if den > 0 else None
+                agg[x] = (float(np.mean([m for m, _, _ in ms])), se, dof)
         except (MissingQuantity, TheoryError) as exc:
             rows.append(cx.failed("", str(exc)))
             return rows
         for x0, x1 in zip(xs, xs[1:]):
-            (b, sb), (a, sa) = agg[x0], agg[x1]
+            (b, sb, db), (a, sa, da) = agg[x0], agg[x1]
             rows.append(cx.row(f"{over}={x1:g} vs {x0:g} (mean over {len(common)} points)", rule,
                                value=a, stderr=sa, reference=b, reference_stderr=sb,
-                               reference_source=src, passed=cx.verdict(_ordered(cx, a, sa, b, sb, sign))))
+                               reference_source=src,
+                               passed=cx.verdict(_ordered(cx, a, sa, b, sb, sign, da, db))))
         return rows
     for part in _partition(good, over, c.get("ignore", [])).values():
         part.sort(key=lambda r: _num(r.point.get(over)))
         for r0, r1 in zip(part, part[1:]):
             try:
-                (b, sb), (a, sa) = measure(r0), measure(r1)
+                (b, sb, db), (a, sa, da) = measure(r0), measure(r1)
             except (MissingQuantity, TheoryError) as exc:
                 rows.append(cx.failed(r1.id, str(exc)))
                 continue
             rows.append(cx.row(f"{r1.id} vs {over}={_num(r0.point.get(over)):g}", rule, value=a,
                                stderr=sa, reference=b, reference_stderr=sb,
                                reference_source=f"{src}: {r0.id}",
-                               passed=cx.verdict(_ordered(cx, a, sa, b, sb, sign))))
+                               passed=cx.verdict(_ordered(cx, a, sa, b, sb, sign, da, db))))
     if not rows:
         rows.append(cx.failed("", f"no two selected points differ only in {over}"))
     return rows
@@ -248,8 +286,8 @@ def monotonic(cx: _Ctx, recs: list[Record]) -> list[dict]:
 def greater_than(cx: _Ctx, recs: list[Record]) -> list[dict]:
     c = cx.c
     ga, le = c["greater"], c["lesser"]
-    rule = (f"{ga} - {le} > {cx.tol:g}*|{le}| + {cx.z:g}*combined stderr "
-            "(stderrs combined in quadrature, as if independent)")
+    rule = (f"{ga} - {le} > {cx.tol:g}*|{le}| + k*combined stderr "
+            f"(stderrs combined in quadrature, as if independent), z = {cx.z:g}; {K_RULE}")
     rows = []
     for r in recs:
         if not r.ok:
@@ -262,14 +300,14 @@ def greater_than(cx: _Ctx, recs: list[Record]) -> list[dict]:
             continue
         rows.append(cx.row(r.id, rule, value=a, stderr=sa, reference=b, reference_stderr=sb,
                            reference_source=f"simulation: {le} at the same point",
-                           passed=cx.verdict(_ordered(cx, a, sa, b, sb, 1.0)),
+                           passed=cx.verdict(_ordered(cx, a, sa, b, sb, 1.0, r.dof(ga), r.dof(le))),
                            note=f"{ga}/{le} = {a / b:.3g}" if b else ""))
     return rows
 
 
 def agreement(cx: _Ctx, recs: list[Record]) -> list[dict]:
     c, q, vary = cx.c, cx.c["quantity"], cx.c["vary"]
-    rule = f"|value - reference| <= {cx.tol:g}*|reference| + {cx.z:g}*combined stderr"
+    rule = f"|value - reference| <= {cx.tol:g}*|reference| + k*combined stderr, z = {cx.z:g}; {K_RULE}"
     rows = []
     for part in _partition(recs, vary, c.get("ignore", [])).values():
         tests = [r for r in part if same(r.point.get(vary), c["value"])]
@@ -289,13 +327,15 @@ def agreement(cx: _Ctx, recs: list[Record]) -> list[dict]:
             except MissingQuantity as exc:
                 rows.append(cx.failed(t.id, str(exc)))
                 continue
-            ok = abs(a - b) <= cx.tol * abs(b) + cx.z * math.hypot(sa, sb)
+            k = cx.k((sa, t.dof(q)), (sb, ref.dof(q)))
+            ok = abs(a - b) <= cx.tol * abs(b) + k * math.hypot(sa, sb)
             dev = (a - b) / b if b else None
             rows.append(cx.row(t.id, rule, value=a, stderr=sa, reference=b, reference_stderr=sb,
                                reference_source=f"simulation: {ref.id}", deviation=dev,
                                passed=cx.verdict(ok),
                                note=(f"difference {dev:+.1%}, {abs(a - b) / math.hypot(sa, sb):.1f} "
-                                     "combined stderr" if dev is not None and sa + sb > 0 else "")))
+                                     f"combined stderr (k = {k:.2f})" if dev is not None and sa + sb > 0
+                                     else "")))
     if not rows:
         rows.append(cx.failed("", f"no point with {vary} = {c['value']!r} selected"))
     return rows

@@ -41,6 +41,14 @@ class Record:
         raise MissingQuantity(f"quantity {quantity!r} is not in the summary of {self.id}; steady has "
                               f"{sorted(steady)}")
 
+    def dof(self, quantity: str) -> float | None:
+        """Effective degrees of freedom of the stderr (summary key "dof"), or None if the summary
+        has none (older engines, or a value that is not a statistical estimate): the verdict then
+        treats the stderr as exact."""
+        q = (self.result.summary or {}).get("steady", {}).get(quantity, {}) if self.ok else {}
+        d = q.get("dof") if isinstance(q, dict) else None
+        return float(d) if isinstance(d, (int, float)) and not isinstance(d, bool) and d > 0 else None
+
     def plateau(self, quantity: str) -> bool:
         q = (self.result.summary or {}).get("steady", {}).get(quantity, {}) if self.ok else {}
         return bool(q.get("plateau", True))

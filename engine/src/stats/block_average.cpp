@@ -79,10 +79,17 @@ BlockEstimate block_average(std::span<const double> samples, std::size_t min_blo
     return out;
   }
 
-  const double se2_long = levels[last].se * levels[last].se;
-  const double se2_short = levels[last - 1].se * levels[last - 1].se;
-  const double b_long = static_cast<double>(out.block_size);
+  // Level l averages only n_l 2^l of the N samples (trailing ones dropped), so its SE^2 is that
+  // of a mean over n_l 2^l samples: scaled by n_l 2^l / N (up to 17 % at 4 blocks) to refer to
+  // the mean of all N.
   const double n = static_cast<double>(samples.size());
+  auto full_se2 = [&](std::size_t l) {
+    const double used = static_cast<double>(levels[l].n_blocks) * static_cast<double>(std::size_t{1} << l);
+    return levels[l].se * levels[l].se * used / n;
+  };
+  const double se2_long = full_se2(last);
+  const double se2_short = full_se2(last - 1);
+  const double b_long = static_cast<double>(out.block_size);
   const double intercept = 2.0 * se2_long - se2_short;
   double se2 = se2_short;
   if (intercept > 0.0) {

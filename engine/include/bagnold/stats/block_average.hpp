@@ -15,7 +15,9 @@
 // min_blocks = 16) stated SEs 1.6-2.0 times too small (table below).
 //
 // Rule: L is the last level with n_L >= min_blocks blocks (default 4; its blocks are the longest
-// that still give an SE). Through the points (1/B, SE^2) of levels L-1 and L, (*) is a straight
+// that still give an SE). SE_l^2 there is scaled by n_l B_l / N: a level averages only the first
+// n_l B_l samples, and without it 4 blocks overstate SE^2 by up to 20 % (9812 samples: 8192
+// used). Through the points (1/B, SE^2) of levels L-1 and L, (*) is a straight
 // line; its intercept a = 2 SE_L^2 - SE_{L-1}^2 = SE^2 (1 - tau/N) and slope give
 //     tau = B_L (SE_L^2 - SE_{L-1}^2) / a,   SE^2 = a / (1 - tau/N)   (tau/N capped at 1/2),
 // (tau is not reported: when tau << B_L it is noise times B_L),
@@ -52,7 +54,7 @@ struct BlockEstimate {
   std::size_t block_size = 1; ///< samples per block at the last level used (2^L)
   std::size_t n_blocks = 0;   ///< blocks at the last level used (n_L)
   bool plateau = false;       ///< true if the extrapolation is a first-order correction (rule above)
-  std::vector<double> se_by_level;  ///< SE_l for every level with >= 2 blocks, index = level
+  std::vector<double> se_by_level;  ///< naive SE_l (unscaled) for every level with >= 2 blocks
   double dof = 0.0;           ///< effective degrees of freedom of std_error^2 (n_L - 1)
 };
 
