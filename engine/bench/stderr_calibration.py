@@ -123,7 +123,7 @@ ESTIMATORS = {
     "Gamma method (Sokal window c=5, Wolff bias corr.)": lambda x: est.gamma_method(x, 5.0),
     "batch means, 8-15 blocks": lambda x: est.fixed_blocks(x, 8),
     "batch means, 4-7 blocks": lambda x: est.fixed_blocks(x, 4),
-    "1/B line through last 3 levels >= 4 blocks": lambda x: est.extrapolated(x, 4, 3, "first", "mean"),
+    "1/B line through last 3 levels >= 4 blocks": lambda x: est.extrapolated(x, 4, 3),
     "engine rule: 1/B extrapolation, last 2 levels, >= 4 blocks": lambda x: est.engine_rule(x, 4),
 }
 

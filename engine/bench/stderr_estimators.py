@@ -13,6 +13,8 @@ ensemble of real runs. Formulas:
     bias correction of the mean-subtraction, C_F -> C_F (1 + (2W+1)/N) (Comput. Phys. Commun.
     156, 143 (2004), eq. 49); Madras-Sokal variance of tau, var(tau)/tau^2 = 2 (2W+1)/N, gives
     dof = N / (2W+1).
+  * engine_rule: the rule of block_average.cpp (header comment there), exactly, for offline
+    re-evaluation; stderr_calibration.py analyse checks it against the engine's summary JSON.
 """
 from __future__ import annotations
 
@@ -118,23 +120,12 @@ def fixed_blocks(x, n_target=8):
     return naive_se(b), b.size - 1
 
 
-def largest_se(x, min_blocks=8):
-    cand = [(naive_se(b), b.size - 1) for b in levels(x) if b.size >= min_blocks]
-    return max(cand) if cand else (naive_se(np.asarray(x, float)), len(x) - 1)
-
-
-def extrapolated(x, min_blocks=4, fit_levels=4, floor="first", weights="mean", dof_rule="last", tau_n=True):
-    """Blocking extrapolated to infinite block length.
-
-    For blocks B much longer than an exponential correlation time tau (samples), the expected
-    naive SE^2 of level l is E[SE_l^2] = SE_inf^2 (1 - tau/B_l - tau/N): the tau/B_l term is the
-    correlation inside the blocks, tau/N comes from the mean subtracted. A straight line of SE_l^2
-    against 1/B_l, weighted by the inverse variances 2 SE_l^4/(n_l - 1), through the last
-    `fit_levels` levels with >= min_blocks blocks gives intercept a = SE_inf^2 (1 - tau/N) and
-    slope -SE_inf^2 tau. The result is floored at the SE of the first fitted level (a blocked SE
-    only underestimates). dof from the intercept's variance, 2 a^2 / var(a), treating the levels
-    as independent (they are nested, so this overstates it somewhat), capped below by the
-    dof of the last level."""
+def extrapolated(x, min_blocks=4, fit_levels=3):
+    """A straight line of SE_l^2 against 1/B_l through the last `fit_levels` levels with
+    >= min_blocks blocks, with equal relative weights (n_l - 1) / (2 mean(SE^2)^2): the model
+    E[SE_l^2] = SE^2 (1 - tau/B_l - tau/N) (block_average.hpp) has intercept a = SE^2 (1 - tau/N)
+    and slope -SE^2 tau. Floored at the SE^2 of the first fitted level; dof that of the last.
+    (Unscaled by n_l B_l / N; the 2-level engine rule below is its fit_levels = 2 case with it.)"""
     x = np.asarray(x, float)
     n = x.size
     lv = [b for b in levels(x) if b.size >= min_blocks][-fit_levels:]
@@ -143,20 +134,14 @@ def extrapolated(x, min_blocks=4, fit_levels=4, floor="first", weights="mean", d
     if len(lv) < 2 or se2.max() <= 0:
         return math.sqrt(se2[-1]), nb[-1] - 1
     inv_b = nb / n
-    var = 2 * np.maximum(se2, 1e-300) ** 2 / (nb - 1)
-    # the model's SE^2 is smooth, so weight with the fitted level-mean variance, not the noisy point
-    w = (nb - 1) / (2 * np.mean(se2) ** 2) if weights == "mean" else 1.0 / var
+    w = (nb - 1) / (2 * np.mean(se2) ** 2)
     A = np.vstack([np.ones_like(inv_b), inv_b]).T
-    cov = np.linalg.inv(A.T @ (A * w[:, None]))
-    a, slope = cov @ (A.T @ (w * se2))
-    lo = {"first": se2[0], "max": se2.max(), "level0": naive_se(x) ** 2}[floor]
-    tau = max(-slope / a, 0.0) if a > 0 else 0.0
-    se_inf2 = (a / max(1.0 - tau / n, 0.5) if tau_n else a) if a > 0 else lo
-    se_inf2 = max(se_inf2, lo)
-    dof = 2 * se_inf2 ** 2 / cov[0, 0] if cov[0, 0] > 0 else nb[-1] - 1
-    if dof_rule == "last":
-        return math.sqrt(se_inf2), nb[-1] - 1
-    return math.sqrt(se_inf2), max(dof, nb[-1] - 1)
+    a, slope = np.linalg.solve(A.T @ (A * w[:, None]), A.T @ (w * se2))
+    se_inf2 = se2[0]
+    if a > 0:
+        tau = max(-slope / a, 0.0)
+        se_inf2 = max(se2[0], a / max(1.0 - tau / n, 0.5))
+    return math.sqrt(se_inf2), nb[-1] - 1
 
 
 def engine_rule(x, min_blocks=4):
@@ -186,54 +171,3 @@ def engine_rule_full(x, min_blocks=4):
         se2 = max(s_short, a / max(1 - tau / x.size, 0.5))
     return {"se": math.sqrt(se2), "dof": lv[last].size - 1, "tau": tau,
             "plateau": se2 <= 2 * s_short}
-
-
-def _richardson(lv, l, n):
-    """SE^2 extrapolated from levels l-1 and l (B = 2^l), floored at SE_{l-1}^2; and tau."""
-    s_long, s_short = naive_se(lv[l]) ** 2, naive_se(lv[l - 1]) ** 2
-    a = 2 * s_long - s_short
-    if a <= 0:
-        return s_short, 0.0
-    tau = max(0.0, 2.0 ** l * (s_long - s_short) / a)
-    return max(s_short, a / max(1 - tau / n, 0.5)), tau
-
-
-def adaptive_rule(x, min_blocks=4, c=4.0, pilot_back=1):
-    """Richardson extrapolation at the shortest level whose blocks are >= c tau, tau from the
-    pair of levels (L - pilot_back - 1, L - pilot_back) below the last level L with >= min_blocks."""
-    x = np.asarray(x, float)
-    lv = [b for b in levels(x) if b.size >= 2]
-    last = 0
-    while last + 1 < len(lv) and lv[last + 1].size >= min_blocks:
-        last += 1
-    if last == 0 or lv[last].size < min_blocks:
-        return naive_se(lv[0]), lv[0].size - 1
-    p = max(1, last - pilot_back)
-    _, tau = _richardson(lv, p, x.size)
-    use = last
-    for l in range(1, last + 1):
-        if 2.0 ** l >= c * tau:
-            use = l
-            break
-    se2, _ = _richardson(lv, use, x.size)
-    return math.sqrt(se2), lv[use].size - 1
-
-
-def richardson_variant(x, min_blocks=4, floor_back=1, tau_n=True, floor_fraction=1.0):
-    """2-level extrapolation at the last level L with >= min_blocks blocks, floored at
-    SE_{L - floor_back}^2; tau_n applies the 1/(1 - tau/N) factor."""
-    x = np.asarray(x, float)
-    lv = [b for b in levels(x) if b.size >= 2]
-    last = 0
-    while last + 1 < len(lv) and lv[last + 1].size >= min_blocks:
-        last += 1
-    if last == 0 or lv[last].size < min_blocks:
-        return naive_se(lv[0]), lv[0].size - 1
-    s_long, s_short = naive_se(lv[last]) ** 2, naive_se(lv[last - 1]) ** 2
-    floor = floor_fraction * naive_se(lv[max(0, last - floor_back)]) ** 2
-    a = 2 * s_long - s_short
-    se2 = floor
-    if a > 0:
-        tau = max(0.0, 2.0 ** last * (s_long - s_short) / a)
-        se2 = max(floor, a / max(1 - tau / x.size, 0.5) if tau_n else a)
-    return math.sqrt(se2), lv[last].size - 1

@@ -390,7 +390,8 @@ def test_theory_tolerance_is_applied_with_the_stderr(env):
     rows = run_experiment("toy", "quick", experiments_dir=env["exps"], reports_dir=env["reports"])
     lun = [r for r in rows if r["check"].startswith("S vs lun @")]
     assert lun and not any(r["passed"] for r in lun)
-    assert "2*stderr" in lun[0]["tolerance_origin"]
+    assert "k*stderr, z = 2;" in lun[0]["tolerance_origin"]
+    assert "Student-t" in lun[0]["tolerance_origin"]  # the fake engine states no dof: k = z
 
 
 def test_report_only_rows_never_fail_the_run(env):

@@ -20,8 +20,9 @@
 // used). Through the points (1/B, SE^2) of levels L-1 and L, (*) is a straight
 // line; its intercept a = 2 SE_L^2 - SE_{L-1}^2 = SE^2 (1 - tau/N) and slope give
 //     tau = B_L (SE_L^2 - SE_{L-1}^2) / a,   SE^2 = a / (1 - tau/N)   (tau/N capped at 1/2),
-// (tau is not reported: when tau << B_L it is noise times B_L),
-// floored at SE_{L-1}^2 (a blocked SE can only be too small, and a noisy SE_L can make a tiny).
+// floored at SE_{L-1}^2 (a blocked SE can only be too small in expectation, and a noisy SE_L
+// makes a <= 0 for a quarter of white-noise series). tau is not reported: when tau << B_L it is
+// noise times B_L.
 // The result is as noisy as level L: dof = n_L - 1 effective degrees of freedom of SE^2, so a
 // verdict "within z SE" must use the Student-t quantile with dof degrees of freedom (3-6 for
 // min_blocks = 4); the seed spread of SE^2 measured 3-5 dof on the real runs below.
@@ -33,15 +34,22 @@
 // correlations), dof = N - 1, plateau = false. N < 2 throws std::invalid_argument, as do
 // non-finite samples and min_blocks < 2.
 //
-// Calibration (reports/statistics/STDERR_CALIBRATION.md; engine/bench/stderr_calibration.py):
-//   estimator          AR(1) N = 9812, tau 1 / 50 / 400 / 1000 samples:     48 seeds, bagnold_scaling base scene:
-//                      rms SE / true SE; coverage of +-t SE (nominal .954)  sd(seed means) / rms SE, 95 % CI
-//   former FP plateau  0.98 / 0.91 / 0.64 / 0.45;  .97 / .92 / .82 / .71     S 1.56 [1.24,1.87]  P 1.91 [1.53,2.30]
-//                                                                           T* 2.04 [1.63,2.45] N1/p 1.34 [1.07,1.61]
-//   this rule          1.32 / 1.28 / 1.22 / 0.91;  1.0 / 1.0 / .98 / .94     S 0.97 [0.78,1.17]  P 1.02 [0.82,1.23]
-//                                                                           T* 1.05 [0.84,1.26] N1/p 0.98 [0.78,1.17]
-// It is conservative (SE ~1.3 x too large) when the correlation time is short compared with the
-// run, the price of using the longest blocks everywhere.
+// Calibration (reports/statistics/STDERR_CALIBRATION.md; engine/bench/stderr_calibration.py).
+// AR(1), N = 9812, tau_int = 1 / 50 / 400 / 1000 samples, 1000 replicas: rms SE / true SE, and
+// coverage of |mean - mu| < k SE (nominal 0.954; k = 2 for the former rule, t(dof) for this one).
+// Seed ensembles: sd(seed means) / rms stated SE with its 95 % chi^2 interval, for S, P, T*, N1/p;
+// "base" = bagnold_scaling base scene (48 seeds, nu 0.3, strain 30), "dense" = fig2 nu 0.5
+// (24 seeds, strain 100, tau(T*) ~ 220 samples, ~90 independent samples per run).
+//   former rule  AR(1) rms 0.98 / 0.91 / 0.66 / 0.45, coverage .954 / .926 / .796 / .598
+//                base  1.56 [1.24,1.87]  1.91 [1.53,2.30]  2.04 [1.63,2.45]  1.34 [1.07,1.61]
+//                dense 1.06 [0.76,1.37]  1.03 [0.74,1.33]  1.09 [0.78,1.41]  1.22 [0.87,1.57]
+//   this rule    AR(1) rms 1.23 / 1.22 / 1.11 / 0.88, coverage .994 / .991 / .977 / .951
+//                base  1.05 [0.84,1.27]  1.10 [0.88,1.32]  1.14 [0.91,1.37]  1.05 [0.84,1.26]
+//                dense 0.71 [0.51,0.91]  0.71 [0.51,0.91]  0.76 [0.54,0.97]  0.83 [0.59,1.07]
+// The price of always using the longest blocks: when the run is long compared with its
+// correlation time the SE is conservative (1.2-1.4 x too large: without the floor and the
+// tau/N factor the 4-block intercept is unbiased, 0.98 on white noise, but often negative),
+// where the former rule was right.
 #include <cstddef>
 #include <span>
 #include <vector>
