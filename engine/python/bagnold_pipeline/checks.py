@@ -139,7 +139,9 @@ def theory_deviation(cx: _Ctx, recs: list[Record]) -> list[dict]:
         note = f"deviation {dev:+.1%} (stderr {s / abs(ref):.1%}; k = {k:.2f}" + (
             f", dof {dof:.0f})" if dof else ")")
         if not r.plateau(q):
-            note += "; stderr block scan did not reach a plateau"
+            # plateau = false: the extrapolated SE^2 is > 2x that of the 8-15-block level
+            # (stats/block_average.hpp), a weak hint that the run is short for its correlation time
+            note += "; stderr extrapolation > 2x the blocked variance (no plateau)"
         rows.append(cx.row(r.id, rule, value=v, stderr=s, reference=ref, deviation=dev,
                            reference_source=cx.theory_source(spec), passed=cx.verdict(ok), note=note))
     return rows
