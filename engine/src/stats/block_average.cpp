@@ -70,21 +70,19 @@ BlockEstimate block_average(std::span<const double> samples, std::size_t min_blo
   out.n_blocks = levels[last].n_blocks;
   out.dof = static_cast<double>(levels[last].n_blocks) - 1.0;
   if (last == 0 || levels[last].n_blocks < min_blocks) {
-    // Nothing to extrapolate from: the naive SE, flagged.
+    // Nothing to extrapolate from (last == 0 here): the naive SE, flagged.
     out.std_error = levels[0].se;
-    out.block_size = 1;
-    out.n_blocks = levels[0].n_blocks;
-    out.dof = static_cast<double>(levels[0].n_blocks) - 1.0;
     out.plateau = false;
     return out;
   }
 
   // Level l averages only n_l 2^l of the N samples (trailing ones dropped), so its SE^2 is that
-  // of a mean over n_l 2^l samples: scaled by n_l 2^l / N (up to 17 % at 4 blocks) to refer to
-  // the mean of all N.
+  // of a mean over n_l 2^l samples: scaled by n_l 2^l / N (>= 4/5 at the last level, whose
+  // n_L is 4..7) to refer to the mean of all N.
   const double n = static_cast<double>(samples.size());
   auto full_se2 = [&](std::size_t l) {
-    const double used = static_cast<double>(levels[l].n_blocks) * static_cast<double>(std::size_t{1} << l);
+    const double used =
+        static_cast<double>(levels[l].n_blocks) * static_cast<double>(std::size_t{1} << l);
     return levels[l].se * levels[l].se * used / n;
   };
   const double se2_long = full_se2(last);

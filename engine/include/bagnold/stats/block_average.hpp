@@ -16,8 +16,8 @@
 //
 // Rule: L is the last level with n_L >= min_blocks blocks (default 4; its blocks are the longest
 // that still give an SE). SE_l^2 there is scaled by n_l B_l / N: a level averages only the first
-// n_l B_l samples, and without it 4 blocks overstate SE^2 by up to 20 % (9812 samples: 8192
-// used). Through the points (1/B, SE^2) of levels L-1 and L, (*) is a straight
+// n_l B_l samples, and without it the last level overstates SE^2 by up to 25 % (9812 samples:
+// 8192 used, 20 %). Through the points (1/B, SE^2) of levels L-1 and L, (*) is a straight
 // line; its intercept a = 2 SE_L^2 - SE_{L-1}^2 = SE^2 (1 - tau/N) and slope give
 //     tau = B_L (SE_L^2 - SE_{L-1}^2) / a,   SE^2 = a / (1 - tau/N)   (tau/N capped at 1/2),
 // floored at SE_{L-1}^2 (a blocked SE can only be too small in expectation, and a noisy SE_L
@@ -61,7 +61,7 @@ struct BlockEstimate {
   double std_error = 0.0;     ///< extrapolated standard error of `mean` (rule above)
   std::size_t block_size = 1; ///< samples per block at the last level used (2^L)
   std::size_t n_blocks = 0;   ///< blocks at the last level used (n_L)
-  bool plateau = false;       ///< true if the extrapolation is a first-order correction (rule above)
+  bool plateau = false;       ///< false if the extrapolation carried the estimate (rule above)
   std::vector<double> se_by_level;  ///< naive SE_l (unscaled) for every level with >= 2 blocks
   double dof = 0.0;           ///< effective degrees of freedom of std_error^2 (n_L - 1)
 };
