@@ -39,6 +39,15 @@ struct PairImage {
   double r2 = 0;    ///< |dr|^2
 };
 
+/// Which periodic image of j a listed pair uses, in whole box periods (held as doubles so the
+/// contact loop needs no conversion): the image is x_j + n_x L_x + n_y (offset, L_y) + n_z L_z.
+/// The neighbour list stores one per pair (Box::nearest_shift) and keeps it current; for any pair
+/// closer than half a box side it names the nearest image.
+template <int D>
+struct PairShift {
+  double n[D] = {};
+};
+
 template <int D>
 class Box {
  public:
@@ -126,30 +135,53 @@ class Box {
     return out;
   }
 
-  /// image() for two particles that are both inside the box (so |dr_d| < L_d): the y image and
-  /// the z image follow from two comparisons each, without rounding or branches (the rounding
-  /// chain and a branch on it were the top stall of the contact loop). x still rounds, because
-  /// the Lees-Edwards shift can take dr_x to (-2 L_x, 2 L_x).
-  /// The comparisons are written as `cond ? value : 0.0`, which GCC turns into a compare mask and
-  /// an AND (three instructions a side); a bool converted to double took ~20 instructions per
-  /// pair and dimension (callgrind of the contact loop).
+  /// image() for two particles that are both inside the box (so |dr_d| < L_d):
+  /// image_shifted(xi, xj, nearest_shift(xi, xj)).
   BAGNOLD_FORCE_INLINE PairImage<D> image_inside(const Vec<D>& xi, const Vec<D>& xj) const {
+    return image_shifted(xi, xj, nearest_shift(xi, xj));
+  }
+
+  /// The nearest image of j seen from i, for two particles inside the box. The y image and the
+  /// z image follow from two comparisons each, without rounding; x still rounds, because the
+  /// Lees-Edwards shift can take dr_x to (-2 L_x, 2 L_x). The comparisons are written as
+  /// `cond ? 1.0 : 0.0`, which GCC turns into a compare mask and an AND; a bool converted to
+  /// double took ~20 instructions per pair and dimension, and a rounding chain with a branch on
+  /// the sign of dx was the top stall of the contact loop (callgrind, perf).
+  BAGNOLD_FORCE_INLINE PairShift<D> nearest_shift(const Vec<D>& xi, const Vec<D>& xj) const {
+    PairShift<D> s;
+    double c0 = xi[0] - xj[0];
+    if (periodic_[1]) {
+      const double c1 = xi[1] - xj[1];
+      s.n[1] = (c1 > half_L_[1] ? 1.0 : 0.0) - (c1 < -half_L_[1] ? 1.0 : 0.0);
+      c0 -= s.n[1] * offset_;
+    }
+    if (periodic_[0]) s.n[0] = round_half_away(c0 * inv_L_[0]);
+    for (int d = 2; d < D; ++d) {
+      if (!periodic_[d]) continue;
+      const double c = xi[d] - xj[d];
+      s.n[d] = (c > half_L_[d] ? 1.0 : 0.0) - (c < -half_L_[d] ? 1.0 : 0.0);
+    }
+    return s;
+  }
+
+  /// The separation to the image of j named by `s` (see PairShift), and its velocity shift.
+  /// Exactly the arithmetic of image_inside when s is the nearest shift, so a stored shift gives
+  /// bit-identical forces.
+  BAGNOLD_FORCE_INLINE PairImage<D> image_shifted(const Vec<D>& xi, const Vec<D>& xj, const PairShift<D>& s) const {
     double c[D];
     for (int d = 0; d < D; ++d) c[d] = xi[d] - xj[d];
     PairImage<D> out;
     if (periodic_[1]) {
-      const double ny = (c[1] > half_L_[1] ? 1.0 : 0.0) - (c[1] < -half_L_[1] ? 1.0 : 0.0);
-      c[1] -= ny * L_[1];
-      c[0] -= ny * offset_;
-      out.dvx = ny * image_speed();
+      c[1] -= s.n[1] * L_[1];
+      c[0] -= s.n[1] * offset_;
+      out.dvx = s.n[1] * image_speed();
+    }
+    if (periodic_[0]) c[0] -= s.n[0] * L_[0];
+    for (int d = 2; d < D; ++d) {
+      if (periodic_[d]) c[d] -= s.n[d] * L_[d];
     }
     double r2 = 0.0;
     for (int d = 0; d < D; ++d) {
-      if (d == 0 && periodic_[0]) {
-        c[0] -= round_half_away(c[0] * inv_L_[0]) * L_[0];
-      } else if (d > 1 && periodic_[d]) {
-        c[d] -= (c[d] > half_L_[d] ? L_[d] : 0.0) - (c[d] < -half_L_[d] ? L_[d] : 0.0);
-      }
       out.dr[d] = c[d];
       r2 += c[d] * c[d];
     }

@@ -200,14 +200,16 @@ class ContactForces {
     const Tangential tangential = tangential_;
     const std::uint32_t* const owner = nl.owner.data();
     const std::uint32_t* const partner = nl.partner.data();
+    const PairShift<D>* const shift = nl.shift.data();
     PairHistory* const history = history_.data();
     // One flat loop over the pairs of rows [lo, hi), not a loop per row: rows hold 0-3 pairs, and
     // the inner loop's unpredictable trip count cost a branch miss per row.
     for (std::uint32_t k = nl.row_start[lo], end = nl.row_start[hi]; k < end; ++k) {
       PairHistory* h = kHistory ? history + k : nullptr;
       const std::uint32_t i = owner[k], j = partner[k];
-      // the simulation keeps every particle inside the box (general image() in the reference)
-      pair<Measure>(normal, tangential, velocity, p, b.image_inside(p.x[i], p.x[j]), i, j, dt, h, f, tau, tally);
+      // the list keeps each pair's image current (general image() in the reference)
+      pair<Measure>(normal, tangential, velocity, p, b.image_shifted(p.x[i], p.x[j], shift[k]), i, j, dt, h, f, tau,
+                    tally);
     }
   }
 

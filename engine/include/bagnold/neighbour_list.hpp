@@ -46,6 +46,7 @@ class NeighbourList {
   std::vector<std::uint32_t> row_start;  ///< size N+1
   std::vector<std::uint32_t> partner;    ///< j of each pair, rows sorted by j
   std::vector<std::uint32_t> owner;      ///< i of each pair (the row it is in), for flat loops
+  std::vector<PairShift<D>> shift;       ///< the periodic image of j each pair uses (see below)
 
   /// Build from scratch (keeps the previous list so `carry_over` can map pair data).
   void build(const Particles<D>& p, const Box<D>& box) {
@@ -88,6 +89,8 @@ class NeighbourList {
     owner.resize(partner.size());
     for (std::size_t i = 0; i < n; ++i)
       std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
+    index_by_partner(n);
+    refresh_all_shifts(p, box);
     drift_.assign(n, Vec<D>::Zero());
     time_since_build_ = 0.0;
     max_drift_ = 0.0;
@@ -116,6 +119,23 @@ class NeighbourList {
   void end_track(double max_drift_squared, double dt) {
     max_drift_ = std::sqrt(max_drift_squared);
     time_since_build_ += dt;
+  }
+
+  /// Stored images. Each listed pair keeps the image shift it had at the build, so the contact
+  /// loop does no image arithmetic beyond applying it (a third of the loop's instructions
+  /// before). A pair's nearest image changes only when one of its particles is re-inserted
+  /// through a face, or when the Lees-Edwards offset wraps by L_x; Simulation calls these then.
+  /// (Between those events a listed pair, closer than half a box side, keeps its nearest image.)
+  void refresh_shifts_of(std::size_t i, const Particles<D>& p, const Box<D>& box) {
+    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) shift[k] = box.nearest_shift(p.x[i], p.x[partner[k]]);
+    for (std::uint32_t b = by_partner_start_[i]; b < by_partner_start_[i + 1]; ++b) {
+      const std::uint32_t k = by_partner_[b];
+      shift[k] = box.nearest_shift(p.x[owner[k]], p.x[i]);
+    }
+  }
+  void refresh_all_shifts(const Particles<D>& p, const Box<D>& box) {
+    shift.resize(partner.size());
+    for (std::size_t k = 0; k < partner.size(); ++k) shift[k] = box.nearest_shift(p.x[owner[k]], p.x[partner[k]]);
   }
 
   bool needs_rebuild(const Box<D>& box) const {
@@ -259,6 +279,16 @@ class NeighbourList {
     }
   }
 
+  // The pairs in which each particle is the partner j, as compressed rows (a counting sort).
+  void index_by_partner(std::size_t n) {
+    by_partner_start_.assign(n + 1, 0);
+    for (std::uint32_t j : partner) ++by_partner_start_[j + 1];
+    for (std::size_t j = 0; j < n; ++j) by_partner_start_[j + 1] += by_partner_start_[j];
+    by_partner_.resize(partner.size());
+    std::vector<std::uint32_t> fill(by_partner_start_.begin(), by_partner_start_.end() - 1);
+    for (std::size_t k = 0; k < partner.size(); ++k) by_partner_[fill[partner[k]]++] = static_cast<std::uint32_t>(k);
+  }
+
   double skin_;
   double cutoff_ = 0.0;
   std::array<int, D> n_cells_{};
@@ -270,6 +300,7 @@ class NeighbourList {
   std::vector<std::uint32_t> stencil_start_;  ///< per cell, into stencil_cells_
   std::vector<int> stencil_cells_;
   std::vector<std::uint32_t> prev_row_start_, prev_partner_;
+  std::vector<std::uint32_t> by_partner_start_, by_partner_;  ///< pairs of each particle as partner j
   std::vector<Vec<D>> drift_;
   double max_drift_ = 0.0;
   double time_since_build_ = 0.0;

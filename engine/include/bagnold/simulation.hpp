@@ -143,8 +143,13 @@ class Simulation {
   /// Advance one step; when `tally` is given the contact loop records stresses for this step.
   void step(ContactTally<D>* tally = nullptr) {
     kick_drift_predict();
+    const double offset_before = box_.offset();
     box_.advance(dt_);
-    if (nl_.needs_rebuild(box_)) rebuild();
+    if (nl_.needs_rebuild(box_)) {
+      rebuild();
+    } else if (std::abs(box_.offset() - offset_before) > 0.5 * box_.length()[0]) {
+      nl_.refresh_all_shifts(p_, box_);  // the offset wrapped by L_x: every image across y moved
+    }
     const auto correct = [this](std::size_t lo, std::size_t hi) { correct_slots(lo, hi); };
     const PredictedVelocity vel = predicted_velocity();
     if (tally) {
@@ -246,7 +251,10 @@ class Simulation {
     // after the pass: a call inside it would make every value live across the call spill to the
     // stack on every iteration (all SSE registers are caller-saved). The drift was tracked with
     // the unwrapped position and velocity; v - u(y) is the same on both sides of a face.
-    for (std::size_t k = 0; k < n_wrap; ++k) box_.wrap(p_.x[wrap_slots_[k]], p_.v[wrap_slots_[k]]);
+    for (std::size_t k = 0; k < n_wrap; ++k) {
+      box_.wrap(p_.x[wrap_slots_[k]], p_.v[wrap_slots_[k]]);
+      nl_.refresh_shifts_of(wrap_slots_[k], p_, box_);
+    }
     // f(t) is still needed for v*; the accumulators start from zero (memset: vector stores).
     f_old_.resize(n);
     std::swap(p_.f, f_old_);
