@@ -165,21 +165,18 @@ class Box {
   }
 
   /// The separation to the image of j named by `s` (see PairShift), and its velocity shift.
-  /// Exactly the arithmetic of image_inside when s is the nearest shift, so a stored shift gives
-  /// bit-identical forces.
+  /// The arithmetic of image_inside when s is the nearest shift, so a stored shift gives
+  /// bit-identical forces. No test of periodicity: an open dimension has n = 0, and subtracting
+  /// 0 * L changes nothing (not even the sign of a zero).
   BAGNOLD_FORCE_INLINE PairImage<D> image_shifted(const Vec<D>& xi, const Vec<D>& xj, const PairShift<D>& s) const {
     double c[D];
     for (int d = 0; d < D; ++d) c[d] = xi[d] - xj[d];
     PairImage<D> out;
-    if (periodic_[1]) {
-      c[1] -= s.n[1] * L_[1];
-      c[0] -= s.n[1] * offset_;
-      out.dvx = s.n[1] * image_speed();
-    }
-    if (periodic_[0]) c[0] -= s.n[0] * L_[0];
-    for (int d = 2; d < D; ++d) {
-      if (periodic_[d]) c[d] -= s.n[d] * L_[d];
-    }
+    c[1] -= s.n[1] * L_[1];
+    c[0] -= s.n[1] * offset_;
+    out.dvx = s.n[1] * image_speed();
+    c[0] -= s.n[0] * L_[0];
+    for (int d = 2; d < D; ++d) c[d] -= s.n[d] * L_[d];
     double r2 = 0.0;
     for (int d = 0; d < D; ++d) {
       out.dr[d] = c[d];

@@ -174,8 +174,11 @@ class ContactForces {
       for (std::size_t j = i + 1; j < n; ++j) {
         if (p.fixed[i] && p.fixed[j]) continue;
         PairHistory h{};
-        pair<false>(normal_, tangential_, StoredVelocity<D>{}, p, box.image(p.x[i] - p.x[j]), i, j, dt,
-                    kHistory ? &h : nullptr, p.f.data(), tau, nullptr);
+        const PairImage<D> img = box.image(p.x[i] - p.x[j]);
+        const double reach = p.radius[i] + p.radius[j];
+        if (img.r2 >= reach * reach) continue;
+        pair<false>(normal_, tangential_, StoredVelocity<D>{}, p, img, reach, i, j, dt, kHistory ? &h : nullptr,
+                    p.f.data(), tau, nullptr);
       }
     }
   }
@@ -201,6 +204,8 @@ class ContactForces {
     const std::uint32_t* const owner = nl.owner.data();
     const std::uint32_t* const partner = nl.partner.data();
     const PairShift<D>* const shift = nl.shift.data();
+    const Vec<D>* const x = p.x.data();
+    const double* const radius = p.radius.data();
     PairHistory* const history = history_.data();
     // One flat loop over the pairs of rows [lo, hi), not a loop per row: rows hold 0-3 pairs, and
     // the inner loop's unpredictable trip count cost a branch miss per row.
@@ -208,8 +213,13 @@ class ContactForces {
       PairHistory* h = kHistory ? history + k : nullptr;
       const std::uint32_t i = owner[k], j = partner[k];
       // the list keeps each pair's image current (general image() in the reference)
-      pair<Measure>(normal, tangential, velocity, p, b.image_shifted(p.x[i], p.x[j], shift[k]), i, j, dt, h, f, tau,
-                    tally);
+      const PairImage<D> img = b.image_shifted(x[i], x[j], shift[k]);
+      const double reach = radius[i] + radius[j];
+      if (img.r2 >= reach * reach) {  // most listed pairs: not touching, so no history either
+        if constexpr (kHistory) *h = PairHistory{};
+        continue;
+      }
+      pair<Measure>(normal, tangential, velocity, p, img, reach, i, j, dt, h, f, tau, tally);
     }
   }
 
@@ -229,16 +239,11 @@ class ContactForces {
 
   template <bool Measure, class Velocity>
   BAGNOLD_FORCE_INLINE static void pair(const Normal& normal_law, const Tangential& tangential_law,
-                                        const Velocity& vel, const Particles<D>& p, const PairImage<D>& img, std::size_t i,
-                                        std::size_t j, double dt, PairHistory* h, Vec<D>* f, AngVec<D>* tau,
-                                        ContactTally<D>* tally) {
-    const double r2 = img.r2;
-    const double reach = p.radius[i] + p.radius[j];
-    if (r2 >= reach * reach) {
-      if constexpr (kHistory) *h = PairHistory{};
-      return;
-    }
-    const double dist = std::sqrt(r2);
+                                        const Velocity& vel, const Particles<D>& p, const PairImage<D>& img,
+                                        double reach, std::size_t i, std::size_t j, double dt, PairHistory* h,
+                                        Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally) {
+    // a touching pair: img.r2 < reach^2 with reach = r_i + r_j (the callers test it)
+    const double dist = std::sqrt(img.r2);
     ContactKinematics<D> c;
     c.n = img.dr * (1.0 / dist);  // one division, not three
     c.overlap = reach - dist;

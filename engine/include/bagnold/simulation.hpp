@@ -25,6 +25,7 @@
 #include <type_traits>
 #include <cstdint>
 #include <fmt/core.h>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -210,9 +211,9 @@ class Simulation {
     pass.dt = dt_;
     for (int k = 0; k < D; ++k) {
       pass.g[k] = gravity_[k];
-      pass.lo[k] = box_.lo()[k];
-      pass.hi[k] = box_.hi()[k];
-      pass.periodic[k] = box_.periodic(k);
+      // an open dimension never wraps: infinite faces make the inside test branch-free
+      pass.lo[k] = box_.periodic(k) ? box_.lo()[k] : -std::numeric_limits<double>::infinity();
+      pass.hi[k] = box_.periodic(k) ? box_.hi()[k] : std::numeric_limits<double>::infinity();
     }
     pass.gamma_dot = box_.shear_rate();
     pass.y_centre = box_.lo()[1] + 0.5 * box_.length()[1];
@@ -271,8 +272,7 @@ class Simulation {
   // a captured reference) is reloaded after every store (perf: the pass's top cost).
   struct DriftPass {
     double h, dt, gamma_dot, y_centre;
-    double g[D], lo[D], hi[D];
-    bool periodic[D];
+    double g[D], lo[D], hi[D];  ///< lo, hi: the box faces, -inf and +inf in open dimensions
     double* x;
     double* v;
     const double* f;
@@ -304,7 +304,7 @@ class Simulation {
         vh[k] = v[k] + h * a;
         v[k] = vh[k];
         x[k] += vh[k] * dt;
-        inside = inside && (!pass.periodic[k] || (x[k] >= pass.lo[k] && x[k] < pass.hi[k]));
+        inside &= (x[k] >= pass.lo[k]) & (x[k] < pass.hi[k]);  // & not &&: no branches
       }
       if (!inside) [[unlikely]] to_wrap[wrapped++] = static_cast<std::uint32_t>(i);
       if constexpr (kRotation) {
