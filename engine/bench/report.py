@@ -323,7 +323,8 @@ def long_run_lines(stability_json: Path) -> list[str]:
     lr = json.loads(stability_json.read_text()).get("long_run")
     if not lr or "quantities" not in lr:
         return []
-    zs = ", ".join(f"{k} z = {v['z']:+.2f}" for k, v in lr["quantities"].items())
+    zs = ", ".join(f"{k} z = {v['z']:+.2f}" + (f" (k = {v['k']:.2f})" if "k" in v else "")
+                   for k, v in lr["quantities"].items())
     return [f"Long run: {lr['steps']} steps ({lr['strain']:g} strain units, N = {lr['n_particles']}, "
             f"nu = {lr['nu']}, e = {lr['e']}, k* = {lr['k_star']:g}) in {lr['wall_s']} s; second half "
             f"against first half of the steady part: {zs} ({lr['rule']}): "

@@ -46,9 +46,14 @@ LAMMPS's streaming profile is zero at y_lo, Bagnold's at the box centre; the cop
 are shifted by +gamma_dot L_y / 2 in x (a uniform Galilean boost: relative velocities, images and
 stresses are unchanged).
 
-Statistical errors: block averaging (Flyvbjerg & Petersen 1989, J. Chem. Phys. 91, 461) of the
-samples after the transient strain, for both engines' series (Bagnold's own stderr is taken from
-its summary, computed the same way by the engine).
+Statistical errors: the engine's blocking rule (Flyvbjerg & Petersen 1989, J. Chem. Phys. 91, 461,
+extrapolated from the last level with >= 4 blocks; engine/include/bagnold/stats/block_average.hpp)
+on the samples after the transient strain. Bagnold's mean, stderr and dof are read from its
+summary; the LAMMPS series go through the exact Python mirror of that rule
+(engine/bench/stderr_estimators.py engine_rule_full), so both engines' errors are the same
+estimator. The stderr has few dof (3-6), so the agreement verdict "within z = 2 combined standard
+errors" uses the Student-t factor k of bagnold_pipeline.checks.k_factor (Welch-Satterthwaite dof
+of the two engines' stderrs), as the scorecard does.
 """
 from __future__ import annotations
 
@@ -69,43 +74,31 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 LMP = "/usr/bin/lmp"
+for _p in (str(Path(__file__).resolve().parent), str(ROOT / "engine" / "python")):
+    if _p not in sys.path:
+        sys.path.insert(0, _p)
+
+import stderr_estimators  # noqa: E402  (engine/bench: the Python mirror of the engine's rule)
+from bagnold_pipeline.checks import k_factor  # noqa: E402
+
+AGREEMENT_Z = 2.0  # verdict at the confidence of +-2 sigma, as the scorecard's checks
 
 # ---------------------------------------------------------------------------------------------
 # Statistics
 
 
-def block_average(x, min_blocks: int = 8) -> dict:
-    """Flyvbjerg-Petersen blocking: the standard error of the mean of a correlated series.
-
-    At each level the series is halved by averaging neighbour pairs; the naive error
-    sqrt(var / (n - 1)) grows with the block size until blocks are longer than the correlation
-    time, then stays flat within its own uncertainty err / sqrt(2 (n - 1)). The first level whose
-    estimate agrees with the next one within that uncertainty is the plateau; if no level with at
-    least `min_blocks` blocks qualifies, the largest estimate is returned and plateau = False.
-    """
+def block_average(x, min_blocks: int = 4) -> dict:
+    """Mean, standard error and its dof of a correlated series by the engine's rule (module
+    docstring): stderr_estimators.engine_rule_full, the exact mirror of engine/src/stats/
+    block_average.cpp (stderr_calibration.py checks the two agree on the engine's own series)."""
     x = np.asarray(x, dtype=float)
     if x.size < 2:
         raise ValueError(f"block_average: need at least 2 samples, got {x.size}")
-    mean = float(x.mean())
-    levels = []  # (block size, n blocks, err, err of err)
-    size, y = 1, x.copy()
-    while y.size >= 2:
-        n = y.size
-        err = math.sqrt(y.var() / (n - 1))
-        levels.append((size, n, err, err / math.sqrt(2.0 * (n - 1))))
-        if n < 2 * min_blocks:
-            break
-        m = n // 2
-        y = 0.5 * (y[: 2 * m : 2] + y[1 : 2 * m : 2])
-        size *= 2
-    usable = [lv for lv in levels if lv[1] >= min_blocks] or levels
-    for a, b in zip(usable, usable[1:]):
-        if abs(b[2] - a[2]) <= a[3]:
-            return {"mean": mean, "stderr": max(a[2], b[2]), "block_size": a[0], "n_blocks": a[1],
-                    "plateau": True}
-    best = max(usable, key=lambda lv: lv[2])
-    return {"mean": mean, "stderr": best[2], "block_size": best[0], "n_blocks": best[1],
-            "plateau": False}
+    if not np.all(np.isfinite(x)):
+        raise ValueError("block_average: the series has non-finite samples")
+    r = stderr_estimators.engine_rule_full(x, min_blocks)
+    return {"mean": float(x.mean()), "stderr": float(r["se"]), "dof": float(r["dof"]),
+            "block_size": int(r["block_size"]), "n_blocks": int(r["n_blocks"]), "plateau": bool(r["plateau"])}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -354,6 +347,7 @@ def row(scene: str, engine: str, threads: int, p: dict, speed: float, obs: dict,
     for name in ("S", "P", "T"):
         r[name] = obs[name]["mean"]
         r[name + "_err"] = obs[name]["stderr"]
+        r[name + "_dof"] = obs[name].get("dof")  # None from an engine summary without "dof"
         r[name + "_plateau"] = obs[name]["plateau"]
     r.update(extra)
     return r
@@ -394,15 +388,21 @@ def compare_scene(work: Path, nu: float, mu: float, strain: float, transient: fl
 
 
 def agreement(rows: list[dict]) -> list[dict]:
-    """Per scene and quantity: (Bagnold - LAMMPS) / sqrt(err_B^2 + err_L^2), both engines' 1-thread rows."""
+    """Per scene and quantity: z = (Bagnold - LAMMPS) / sqrt(err_B^2 + err_L^2), both engines' 1-thread
+    rows; agree = |z| <= k, k the Student-t factor at the confidence of AGREEMENT_Z sigma with the
+    Welch-Satterthwaite dof of the two stderrs (k = z when neither has a dof)."""
     out = []
     for scene in sorted({r["scene"] for r in rows}):
         b = next(r for r in rows if r["scene"] == scene and r["engine"] == "bagnold" and r["threads"] == 1)
         l = next(r for r in rows if r["scene"] == scene and r["engine"] == "lammps" and r["threads"] == 1)
         for q in ("S", "P", "T"):
             comb = math.hypot(b[q + "_err"], l[q + "_err"])
+            parts = [(b[q + "_err"], b.get(q + "_dof")), (l[q + "_err"], l.get(q + "_dof"))]
+            z = (b[q] - l[q]) / comb if comb > 0 else float("inf")
+            k = k_factor(AGREEMENT_Z, *parts)
             out.append({"scene": scene, "quantity": q, "bagnold": b[q], "lammps": l[q], "difference": b[q] - l[q],
-                        "combined_err": comb, "z": (b[q] - l[q]) / comb if comb > 0 else float("inf"),
+                        "combined_err": comb, "z": z, "bagnold_dof": parts[0][1], "lammps_dof": parts[1][1],
+                        "k": k, "agree": bool(abs(z) <= k),
                         "relative_difference": (b[q] - l[q]) / l[q],
                         "speed_ratio_bagnold_over_lammps": b["particle_steps_per_s"] / l["particle_steps_per_s"]})
     return out
@@ -417,10 +417,12 @@ def print_table(rows: list[dict], agree: list[dict]) -> str:
         cells = "  ".join(f"{r[q]:8.4f} +- {r[q + '_err']:6.4f}" for q in ("S", "P", "T"))
         lines.append(f"{r['scene']:<18} {r['engine']:<8} {r['threads']:>3} {r['particle_steps_per_s']:10.3g} {ratio:6.2f}  {cells}")
     lines += ["", "ratio = particle-steps/s relative to serial LAMMPS on the same scene",
-              "Bagnold (1 thread) - LAMMPS (serial), in combined standard errors:"]
+              "Bagnold (1 thread) - LAMMPS (serial), in combined standard errors; OK if |z| <= k, k the",
+              f"Student-t factor at the confidence of {AGREEMENT_Z:g} sigma with the Welch-Satterthwaite dof of the two stderrs:"]
     for a in agree:
+        dofs = "/".join("-" if d is None else f"{d:.0f}" for d in (a["bagnold_dof"], a["lammps_dof"]))
         lines.append(f"  {a['scene']:<18} {a['quantity']:<2} diff {a['difference']:+.4f} ({100 * a['relative_difference']:+.1f} %)"
-                     f"  = {a['z']:+.2f} combined s.e.  {'OK' if abs(a['z']) <= 2 else 'DIFFERS'}")
+                     f"  = {a['z']:+.2f} combined s.e.  (dof {dofs}, k = {a['k']:.2f})  {'OK' if a['agree'] else 'DIFFERS'}")
     text = "\n".join(lines)
     print(text)
     return text
@@ -501,9 +503,11 @@ are only meaningful when the load is below ~1).
 Files: `benchmarks.json` (Google Benchmark JSON of build/bin/bench_engine; medians over
 repetitions; `benchmarks_passive.json` the 2-thread cases with OMP_WAIT_POLICY=PASSIVE),
 `lammps_comparison.json` (a list of rows: scene, engine, threads, n_particles, nu, e, mu,
-particle_steps_per_s, S, S_err, P, P_err, T, T_err, ...), `lammps_agreement.json` (per scene and
-quantity the Bagnold - LAMMPS difference in combined standard errors, the benchmark figures and
-the machine at start and end).
+particle_steps_per_s, S, S_err, S_dof, P, P_err, P_dof, T, T_err, T_dof, ...), `lammps_agreement.json`
+(per scene and quantity the Bagnold - LAMMPS difference in combined standard errors z, the
+Student-t factor k and the verdict |z| <= k, the benchmark figures and the machine at start and
+end). Errors: the engine's blocking rule for both engines (LAMMPS series through its Python
+mirror, engine/bench/stderr_estimators.py), dof 3-6 per stderr.
 
 Side-by-side: strain {args.strain} (transient {args.transient} discarded), 1000 spheres,
 e = 0.8, k_star = 1e5, dt = t_c/50, sampled every 20 steps; the scene mapping, the

@@ -29,9 +29,13 @@ seconds (used by tests/python/test_stability.py).
    at which it and every smaller one are stable. The margin is that over the default 1/50.
 2. Long-run drift (full mode only): a steady sheared cell (e = 0.8, nu = 0.3, N = 125, linear,
    k* = 1e4, dt = t_c/50) run for 3250 strain units (1.01e7 steps, ~70 s with the 2026-12-13
-   engine; sampled every 100 steps to keep the file small); the block means (Flyvbjerg &
-   Petersen 1989 blocking) of S, P and T* over the first and second half of the steady part
-   (after strain 20) must agree within 3 combined standard errors.
+   engine; sampled every 100 steps to keep the file small); the means of S, P and T* over the
+   first and second half of the steady part (after strain 20) must agree within 3 combined
+   standard errors. Errors: the engine's blocking rule (block_average.hpp: extrapolated from the
+   last level with >= 4 blocks, dof = n_blocks - 1), through its exact Python mirror
+   engine/bench/stderr_estimators.py; with 3-6 dof per half "3 combined standard errors" means k
+   combined, k the Student-t factor at the confidence of 3 sigma with the Welch-Satterthwaite dof
+   of the two halves (bagnold_pipeline.checks.k_factor), as the scorecard's verdicts.
 """
 from __future__ import annotations
 
@@ -49,6 +53,14 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
+for _p in (str(Path(__file__).resolve().parent), str(ROOT / "engine" / "python")):
+    if _p not in sys.path:
+        sys.path.insert(0, _p)
+
+import stderr_estimators  # noqa: E402  (engine/bench: the Python mirror of the engine's rule)
+from bagnold_pipeline.checks import k_factor  # noqa: E402
+
+DRIFT_Z = 3.0                             # long-run halves agree at the confidence of +-3 sigma
 DEFAULT_DT_OVER_TC = 1.0 / 50.0           # run.steps_per_collision default (scene.hpp)
 DRIFT_LIMIT = 1e-3                        # |relative energy drift| over one run
 LAWS = {
@@ -172,16 +184,15 @@ def largest_stable(rows: list[dict]) -> float | None:
 
 
 def block_average(x) -> dict:
-    """Flyvbjerg-Petersen blocking: mean and standard error of a correlated series (the error at
-    the largest block size that still leaves >= 8 blocks, the plateau estimate's lower end)."""
+    """Mean, standard error and its dof of a correlated series by the engine's rule (module
+    docstring, item 2). 16 samples at least: fewer leave no blocking level beyond the 4-block
+    one, and the SE would be the naive one, blind to the correlation."""
     x = np.asarray(x, dtype=float)
     if len(x) < 16:
-        raise ValueError("block_average needs at least 16 samples")
-    mean, err = float(np.mean(x)), 0.0
-    while len(x) >= 8:
-        err = max(err, float(np.sqrt(np.var(x) / (len(x) - 1))))
-        x = 0.5 * (x[: len(x) // 2 * 2: 2] + x[1: len(x) // 2 * 2: 2])
-    return {"mean": mean, "stderr": err}
+        raise ValueError(f"block_average needs at least 16 samples, got {len(x)}")
+    r = stderr_estimators.engine_rule_full(x)
+    return {"mean": float(np.mean(x)), "stderr": float(r["se"]), "dof": float(r["dof"]),
+            "n_blocks": int(r["n_blocks"]), "plateau": bool(r["plateau"])}
 
 
 def long_run(work: Path, strain: float = 3250.0, transient: float = 20.0) -> dict:
@@ -212,7 +223,9 @@ transient_strain = {transient!r}
     rc, s, err, wall = run_cli(d, scene)
     out = {"strain": strain, "transient_strain": transient, "n_particles": 125, "nu": 0.3, "e": 0.8,
            "k_star": 1.0e4, "exit_code": rc, "steps": (s or {}).get("steps"), "wall_s": round(wall, 2),
-           "rule": "|mean(second half) - mean(first half)| < 3 sqrt(se1^2 + se2^2), blocking errors"}
+           "rule": ("|mean(second half) - mean(first half)| < k sqrt(se1^2 + se2^2), k the Student-t factor "
+                    "at the confidence of 3 sigma (Welch-Satterthwaite dof of the halves); errors by the "
+                    "engine's blocking rule")}
     if rc != 0:
         out.update(ok=False, failure=(s or {}).get("failure", err))
         return out
@@ -227,8 +240,9 @@ transient_strain = {transient!r}
         h = len(x) // 2
         a, b = block_average(x[:h]), block_average(x[h:2 * h])
         z = (b["mean"] - a["mean"]) / math.hypot(a["stderr"], b["stderr"])
-        out["quantities"][name] = {"first_half": a, "second_half": b, "z": z, "ok": bool(abs(z) < 3.0)}
-        ok &= abs(z) < 3.0
+        k = k_factor(DRIFT_Z, (a["stderr"], a["dof"]), (b["stderr"], b["dof"]))
+        out["quantities"][name] = {"first_half": a, "second_half": b, "z": z, "k": k, "ok": bool(abs(z) < k)}
+        ok &= abs(z) < k
     out["ok"] = bool(ok)
     return out
 

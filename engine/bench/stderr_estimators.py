@@ -158,7 +158,8 @@ def engine_rule_full(x, min_blocks=4):
     while last + 1 < len(lv) and lv[last + 1].size >= min_blocks:
         last += 1
     if last == 0 or lv[last].size < min_blocks:
-        return {"se": naive_se(lv[0]), "dof": lv[0].size - 1, "tau": 0.0, "plateau": False}
+        return {"se": naive_se(lv[0]), "dof": lv[0].size - 1, "tau": 0.0, "plateau": False,
+                "block_size": 1, "n_blocks": lv[0].size}
     # Level l uses only n_l 2^l of the N samples (trailing ones dropped): its SE^2 estimates the
     # variance of a mean over n_l 2^l samples, so it is scaled by n_l 2^l / N.
     s_long = naive_se(lv[last]) ** 2 * lv[last].size * 2 ** last / x.size
@@ -170,4 +171,4 @@ def engine_rule_full(x, min_blocks=4):
         tau = max(0.0, b_long * (s_long - s_short) / a)
         se2 = max(s_short, a / max(1 - tau / x.size, 0.5))
     return {"se": math.sqrt(se2), "dof": lv[last].size - 1, "tau": tau,
-            "plateau": se2 <= 2 * s_short}
+            "plateau": se2 <= 2 * s_short, "block_size": 2 ** last, "n_blocks": lv[last].size}

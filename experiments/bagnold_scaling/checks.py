@@ -1,22 +1,33 @@
 """Rigid limit at fixed material stiffness: the relative change of S (and P) between gammadot = 1
 and 3 must be significantly larger for the soft material (k = 3e3: k* = 3e3 -> 333) than for the
 stiff one (k = 1e5: k* = 1e5 -> 1.1e4), i.e. the results approach the Bagnold collapse as k*
-grows."""
+grows.
+
+Verdicts use the shared Student-t factor of bagnold_pipeline.checks (k_factor: z = 2, dof of each
+run's stderr from the engine summary, Welch-Satterthwaite over the four runs of the comparison).
+"""
 import math
+
+from bagnold_pipeline.checks import K_RULE, k_factor
+
+Z = 2.0
 
 RATE = "box.shear_rate"
 ORIGIN = ("rigid-sphere results are the k* -> infinity limit (REFERENCES.md 3): the departure from "
-          "the collapse must shrink as the material stiffens; margin 0, 2 combined stderr "
-          "(relative changes; errors of the two runs of a material added in quadrature)")
+          "the collapse must shrink as the material stiffens; margin 0, k combined stderr at the "
+          "confidence of z = 2 (relative changes; errors of the two runs of a material added in "
+          "quadrature; dof: Welch-Satterthwaite over the four runs)")
 
 
 def _change(recs, q):
+    """(a/b - 1, its stderr, its (stderr, dof) parts) for gammadot = 3 (a) against 1 (b)."""
     by = {float(r.point.get(RATE)): r for r in recs}
     if set(by) != {1.0, 3.0}:
         return None
     (a, sa), (b, sb) = by[3.0].value(q), by[1.0].value(q)
     rel = a / b - 1.0
-    return rel, abs(a / b) * math.hypot(sa / a, sb / b)
+    parts = [(abs(a / b) * sa / abs(a), by[3.0].dof(q)), (abs(a / b) * sb / abs(b), by[1.0].dof(q))]
+    return rel, math.hypot(*(s for s, _ in parts)), parts
 
 
 def extra_checks(ctx):
@@ -34,11 +45,13 @@ def extra_checks(ctx):
                                            f"not evaluated in profile {ctx.profile!r} (runs in full)")))
             continue
         comb = math.hypot(cs[1], ch[1])
+        k = k_factor(Z, *cs[2], *ch[2])
         rows.append(ctx.make_row(
             name, group=name, kind="checks.py", value=abs(ch[0]), stderr=ch[1], reference=abs(cs[0]),
             reference_stderr=cs[1], reference_source="simulation: group material_soft (k = 3e3)",
-            tolerance=0.0, tolerance_origin=ORIGIN + " | rule: |change_soft| - |change_stiff| > 2 combined stderr",
-            passed=bool(abs(cs[0]) - abs(ch[0]) > 2.0 * comb),
+            tolerance=0.0, tolerance_origin=ORIGIN + f" | rule: |change_soft| - |change_stiff| > k*combined stderr, z = {Z:g}; {K_RULE}",
+            passed=bool(abs(cs[0]) - abs(ch[0]) > k * comb),
             claim="Walton 1988: the stiffness of the particles is one of the parameters whose effect on the stresses was examined",
-            note=f"{q}(3)/{q}(1) - 1: k = 1e5 {ch[0]:+.2%} +- {ch[1]:.2%}; k = 3e3 {cs[0]:+.2%} +- {cs[1]:.2%}"))
+            note=f"{q}(3)/{q}(1) - 1: k = 1e5 {ch[0]:+.2%} +- {ch[1]:.2%}; k = 3e3 {cs[0]:+.2%} +- {cs[1]:.2%}; "
+                  f"difference {(abs(cs[0]) - abs(ch[0])) / comb:.1f} combined stderr (k = {k:.2f})"))
     return rows

@@ -9,16 +9,23 @@ limit. What the linear extrapolation leaves out (curvature of r(nu) between 0 an
 recorded: the note gives r0 and the nu = 0.02 value, whose difference is the whole linear
 correction; the tolerance covers the Grad (13-moment) closure behind the limit, not the
 extrapolation.
+
+Verdicts use the shared Student-t factor of bagnold_pipeline.checks (k_factor at the confidence of
+z = 2): the dof of stderr0 is the Welch-Satterthwaite dof of its two terms (nu2 s1, nu1 s2), each
+with its run's dof from the engine summary; the anisotropy rows use the ratio's own dof.
 """
 import math
+
+from bagnold_pipeline.checks import K_RULE, k_factor
 
 NU = "particles.solids_fraction"
 E = "contact.restitution"
 Q = "N1_over_p"
 TOL = 0.05
+Z = 2.0
 TOL_ORIGIN = ("5 % for the Grad 13-moment closure behind 5(1-e)/(3-e) (REFERENCES.md 1.5: derived, not "
-              "checked against DSMC or Santos, Garzo & Dufty 2004), plus 2 stderr of the extrapolated "
-              "value; the finite nu of the points is removed by linear extrapolation of the two lowest "
+              "checked against DSMC or Santos, Garzo & Dufty 2004), plus k stderr of the extrapolated "
+              "value (k: Student-t at the confidence of z = 2, Welch-Satterthwaite dof of the two runs); the finite nu of the points is removed by linear extrapolation of the two lowest "
               "nu to nu = 0, not by the tolerance")
 CLAIM = ("Walton 1988 Fig. 3: 'Large first normal stress differences at low solids fractions are a direct "
          "result of localized energy loss during collisions'")
@@ -52,18 +59,20 @@ def dilute_checks(ctx):
         n1, n2 = float(r1.point.get(NU)), float(r2.point.get(NU))
         (v1, s1), (v2, s2) = r1.value(Q), r2.value(Q)
         v0 = (n2 * v1 - n1 * v2) / (n2 - n1)
-        s0 = math.hypot(n2 * s1, n1 * s2) / (n2 - n1)
+        parts = [(n2 * s1 / (n2 - n1), r1.dof(Q)), (n1 * s2 / (n2 - n1), r2.dof(Q))]
+        s0 = math.hypot(*(s for s, _ in parts))
+        k = k_factor(Z, *parts)
         ref = ctx.theory({"model": "dilute"}, Q, e, 0.0)
-        ok = abs(v0 - ref) <= TOL * abs(ref) + 2.0 * s0
+        ok = abs(v0 - ref) <= TOL * abs(ref) + k * s0
         rows.append(ctx.make_row(
             f"{name} @ {at}", group=name, at=at, kind="dilute_extrapolation", claim=CLAIM,
             value=v0, stderr=s0, reference=ref, reference_stderr=0.0,
             reference_source="bagnold theory dilute: 5(1-e)/(3-e), REFERENCES.md 1.5",
-            tolerance=TOL, tolerance_origin=TOL_ORIGIN + " | rule: |r0 - ref| <= 0.05*ref + 2*stderr0",
+            tolerance=TOL, tolerance_origin=TOL_ORIGIN + f" | rule: |r0 - ref| <= 0.05*ref + k*stderr0, z = {Z:g}; {K_RULE}",
             deviation=(v0 - ref) / ref, passed=bool(ok),
             note=(f"linear extrapolation from nu = {n1:g} ({v1:.4f} +- {s1:.4f}) and nu = {n2:g} "
                   f"({v2:.4f} +- {s2:.4f}); slope {(v2 - v1) / (n2 - n1):.3f} per unit nu; "
-                  f"the nu = {n1:g} point alone deviates {(v1 - ref) / ref:+.1%}")))
+                  f"the nu = {n1:g} point alone deviates {(v1 - ref) / ref:+.1%}; k = {k:.2f}")))
     if not rows:
         rows.append(ctx.make_row(name, group=name, kind="dilute_extrapolation", passed=False,
                                  tolerance_origin=TOL_ORIGIN, note="no point ran"))
@@ -75,14 +84,17 @@ def anisotropy_checks(ctx):
     T_yy follow the same fluctuating temperature, so combining their stderrs in quadrature (as the
     generic greater_than does) overstates the error of their difference."""
     name = "velocity anisotropy: T_xx/T_yy > 1 (nu <= 0.3)"
-    origin = ("qualitative claim; margin 0: T_xx/T_yy - 1 > 2 stderr of the ratio (the ratio's own "
-              "block-averaged stderr, which accounts for the correlation of T_xx and T_yy)")
+    origin = ("qualitative claim; margin 0: T_xx/T_yy - 1 > k stderr of the ratio (the ratio's own "
+              "block-averaged stderr, which accounts for the correlation of T_xx and T_yy; k at the "
+              f"confidence of z = {Z:g} with the ratio's dof) | rule: {K_RULE}")
     rows = []
     for r in sorted((r for r in ctx.records if r.ok and float(r.point.get(NU)) <= 0.3 + 1e-9),
                     key=lambda r: (r.point.get(E), r.point.get(NU))):
         v, s = r.value("Txx_over_Tyy")
+        k = k_factor(Z, (s, r.dof("Txx_over_Tyy")))
         rows.append(ctx.make_row(f"{name} @ {r.id}", group=name, at=r.id, kind="checks.py", value=v, stderr=s,
                                  reference=1.0, reference_source="isotropy (equipartition)", tolerance=0.0,
-                                 tolerance_origin=origin, passed=bool(v - 1.0 > 2.0 * s),
+                                 tolerance_origin=origin, passed=bool(v - 1.0 > k * s),
+                                 note=f"{(v - 1.0) / s:.1f} stderr above 1 (k = {k:.2f})" if s > 0 else "",
                                  claim="Walton 1988: 'this localized energy loss results in anisotropic velocity and pressure distributions with much higher values in the direction of the shearing'"))
     return rows

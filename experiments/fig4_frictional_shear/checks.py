@@ -9,12 +9,19 @@
   minus the total torque on the particles per volume, whose time average is d<I w>/dt = 0. Scored:
   mean consistent with 0 (2 stderr); reported: its rms over the steady part of the run (from the
   time series in the point's out.h5), which shows the asymmetry friction brings.
+
+"2 stderr" means k stderr with the shared Student-t factor of bagnold_pipeline.checks (k_factor at
+the confidence of z = 2, with the dof the engine summary gives each stderr).
 """
 import importlib.util
 import math
 import pathlib
 
 import numpy as np
+
+from bagnold_pipeline.checks import K_RULE, k_factor
+
+Z = 2.0
 
 _spec = importlib.util.spec_from_file_location("fig4_refdata", pathlib.Path(__file__).with_name("refdata.py"))
 refdata = importlib.util.module_from_spec(_spec)
@@ -44,13 +51,17 @@ def asymmetry_rms(ctx, rec):
     return float(np.sqrt(np.mean(a * a)) / abs(np.mean(pxy)))
 
 
-def _interp_log(x, xs, ys, ss):
-    """log-linear interpolation of a simulated curve (and its stderr, relatively) at x."""
-    for (x0, y0, s0), (x1, y1, s1) in zip(zip(xs, ys, ss), list(zip(xs, ys, ss))[1:]):
+def _interp_log(x, xs, ys, ss, ds):
+    """log-linear interpolation of a simulated curve (and its stderr, relatively, added linearly:
+    conservative) at x; returns (y, stderr, dof), dof the smaller of the two points' (None if both
+    are exact): the linear sum is not a variance sum, so no Welch-Satterthwaite, the noisier end
+    bounds it."""
+    for (x0, y0, s0, d0), (x1, y1, s1, d1) in zip(zip(xs, ys, ss, ds), list(zip(xs, ys, ss, ds))[1:]):
         if x0 <= x <= x1:
             t = (x - x0) / (x1 - x0)
             y = math.exp((1 - t) * math.log(y0) + t * math.log(y1))
-            return y, y * ((1 - t) * s0 / y0 + t * s1 / y1)
+            dofs = [d for d in (d0, d1) if d]
+            return y, y * ((1 - t) * s0 / y0 + t * s1 / y1), (min(dofs) if dofs else None)
     return None
 
 
@@ -77,21 +88,23 @@ def _measured(ctx):
             xs = [float(r.point.get(NU)) for r in recs]
             ys = [r.value("S")[0] for r in recs]
             ss = [r.value("S")[1] for r in recs]
+            ds = [r.dof("S") for r in recs]
             for nu, ref in zip(s["nu"], s["S"]):
                 at = f"{s['file']} nu={nu:g}"
-                sim = _interp_log(nu, xs, ys, ss)
+                sim = _interp_log(nu, xs, ys, ss, ds)
                 if sim is None:
                     rows.append(ctx.make_row(f"{check} @ {at}", group=check, at=at, kind="reference_data",
                                              passed=None, tolerance_origin="outside the simulated nu range",
                                              reference=ref, note="not scored: nu outside the simulated range"))
                     continue
-                v, sv = sim
-                ok = abs(v - ref) <= s["tolerance"] * abs(ref) + 2.0 * sv
+                v, sv, dv = sim
+                k = k_factor(Z, (sv, dv))
+                ok = abs(v - ref) <= s["tolerance"] * abs(ref) + k * sv
                 rows.append(ctx.make_row(
                     f"{check} @ {at}", group=check, at=at, kind="reference_data", value=v, stderr=sv,
                     reference=ref, reference_source=f"{paper}: {s['source']}", tolerance=s["tolerance"],
-                    tolerance_origin=f"metadata.toml of reference_data/{name} (uncertainty: {s['uncertainty']}) + 2 stderr",
-                    deviation=(v - ref) / ref, passed=bool(ok), note=f"simulation mu = {mu:g}, interpolated in nu"))
+                    tolerance_origin=f"metadata.toml of reference_data/{name} (uncertainty: {s['uncertainty']}) + k stderr, z = {Z:g}; {K_RULE}",
+                    deviation=(v - ref) / ref, passed=bool(ok), note=f"simulation mu = {mu:g}, interpolated in nu; k = {k:.2f}"))
     return rows
 
 
@@ -100,14 +113,16 @@ def extra_checks(ctx):
     for r in sorted((r for r in ctx.records if r.ok), key=lambda r: (r.point.get(MU), r.point.get(NU))):
         mu = float(r.point.get(MU))
         tr, str_ = r.value("T_rot_star")
+        k_rot = k_factor(Z, (str_, r.dof("T_rot_star")))
         t, _ = r.value("T_star")
         if mu > 0:
             name = "rotational temperature T_rot* (frictional spheres)"
             rows.append(ctx.make_row(f"{name} @ {r.id}", group=name, at=r.id, kind="checks.py",
-                                     value=tr, stderr=str_, passed=bool(tr > 2.0 * str_ and tr > 0.0),
-                                     tolerance_origin="friction couples rotation to translation: T_rot* must be significantly > 0 (2 stderr)",
+                                     value=tr, stderr=str_, passed=bool(tr > k_rot * str_ and tr > 0.0),
+                                     tolerance_origin=("friction couples rotation to translation: T_rot* must be "
+                                                       f"significantly > 0 | rule: T_rot* > k stderr, z = {Z:g}; {K_RULE}"),
                                      claim="Walton 1988 Fig. 4: 'inelastic frictional spheres (i.e., including particle rotations)'",
-                                     note=f"T_rot*/T* = {tr / t:.3f} (translational T* = {t:.4g})"))
+                                     note=f"T_rot*/T* = {tr / t:.3f} (translational T* = {t:.4g}); k = {k_rot:.2f}"))
         else:
             name = "smooth spheres do not rotate (T_rot* = 0)"
             rows.append(ctx.make_row(f"{name} @ {r.id}", group=name, at=r.id, kind="checks.py",
@@ -118,12 +133,15 @@ def extra_checks(ctx):
         rms = asymmetry_rms(ctx, r)
         name = "mean stress asymmetry vanishes in steady state"
         tol_abs = 1e-12 * abs(s)
+        k = k_factor(Z, (sa, r.dof("S_asymmetry")))
         rows.append(ctx.make_row(
             f"{name} @ {r.id}", group=name, at=r.id, kind="checks.py", value=a, stderr=sa, reference=0.0,
             reference_source="angular-momentum balance: <p_xy - p_yx> = -<total torque>/V = 0 in steady state",
-            passed=bool(abs(a) <= 2.0 * sa + tol_abs),
-            tolerance_origin="exact balance; 2 stderr (1e-12 S for rounding when mu = 0)",
-            note=(f"(p_xy - p_yx)/p_xy: mean {a / s:+.4f}, rms over the steady run "
+            passed=bool(abs(a) <= k * sa + tol_abs),
+            tolerance_origin=("exact balance; 1e-12 S for rounding when mu = 0 | rule: |mean| <= k stderr "
+                              f"+ 1e-12 S, z = {Z:g}; {K_RULE}"),
+            note=(f"(p_xy - p_yx)/p_xy: mean {a / s:+.4f} ({abs(a) / sa if sa > 0 else 0:.1f} stderr, "
+                  f"k = {k:.2f}), rms over the steady run "
                   + (f"{rms:.3f}" if rms is not None else "n/a (no time series)"))))
         if mu > 0 and rms is not None:
             name = "friction brings instantaneous stress asymmetry"

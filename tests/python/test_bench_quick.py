@@ -1,6 +1,6 @@
 """Quick checks of engine/bench/run_bench.py: the LAMMPS input writer, the contact-law mapping (a
 head-on collision in LAMMPS rebounds with the restitution Bagnold was given), the stress
-extraction on a tiny sheared cell, and the block-averaging error estimate. No speed is asserted.
+extraction on a tiny sheared cell, the block-averaging error estimate and the agreement verdict. No speed is asserted.
 """
 import importlib.util
 import math
@@ -39,25 +39,51 @@ def lattice_state(n_side: int, nu: float, seed: int = 3):
     return x, v, [L, L, L]
 
 
-def test_block_average_matches_known_errors():
+def test_block_average_is_the_engine_rule_and_calibrated():
     # AR(1) series x_t = phi x_{t-1} + noise: the exact standard error of the mean for large n is
-    # sigma_x sqrt((1 + phi) / ((1 - phi) n)). The tolerance 20 % is ~3x the relative uncertainty
-    # of the blocking estimate at its plateau (1/sqrt(2 (n_blocks - 1)) with n_blocks >= 64 here).
+    # sigma_x sqrt((1 + phi) / ((1 - phi) n)). The engine's rule (block_average.hpp) is
+    # conservative there: rms SE / exact SE 1.22-1.23 for tau_int 1-50 samples at n = 9812
+    # (reports/statistics/STDERR_CALIBRATION.md), coverage of t(dof) 0.99. Bounds: 300 replicas
+    # of a 3-6 dof SE^2 give the rms ratio to +-0.03 (1 sigma), so [1.05, 1.40] is > 5 sigma wide;
+    # the coverage (binomial sd 0.006 at 0.99) must reach 0.95, the nominal 0.954 at least.
+    from scipy import signal, stats
     rng = np.random.default_rng(11)
-    n = 1 << 16
-    for phi in (0.0, 0.9):
-        noise = rng.normal(size=n)
-        x = np.empty(n)
-        x[0] = noise[0] / math.sqrt(1 - phi * phi)
-        for t in range(1, n):
-            x[t] = phi * x[t - 1] + noise[t]
-        sigma_x = 1.0 / math.sqrt(1.0 - phi * phi)
-        exact = sigma_x * math.sqrt((1 + phi) / ((1 - phi) * n))
+    n, phi, reps = 8192, 0.9, 300
+    exact = math.sqrt((1 + phi) / ((1 - phi) * n)) / math.sqrt(1.0 - phi * phi)
+    se2, covered = [], 0
+    for _ in range(reps):
+        x = signal.lfilter([1.0], [1.0, -phi], rng.normal(size=n + 200))[200:]  # 200 burn-in
         got = rb.block_average(x)
-        assert got["plateau"], f"phi = {phi}: no plateau found: {got}"
-        assert abs(got["stderr"] / exact - 1.0) < 0.2, f"phi = {phi}: {got['stderr']} vs exact {exact}"
+        assert got["dof"] == got["n_blocks"] - 1 and 4 <= got["n_blocks"] <= 7
+        assert got["block_size"] * got["n_blocks"] <= n
+        mirror = rb.stderr_estimators.engine_rule(x)
+        assert (got["stderr"], got["dof"]) == (mirror[0], mirror[1])
+        se2.append(got["stderr"] ** 2)
+        k = stats.t.ppf(stats.norm.cdf(2.0), got["dof"])
+        covered += abs(got["mean"]) <= k * got["stderr"]
+    rms = math.sqrt(np.mean(se2)) / exact
+    assert 1.05 < rms < 1.40, f"rms SE / exact = {rms:.3f}"
+    assert covered / reps >= 0.95, f"coverage {covered / reps:.3f}"
     with pytest.raises(ValueError):
         rb.block_average([1.0])
+    with pytest.raises(ValueError):
+        rb.block_average([1.0, float("nan"), 2.0])
+
+
+def test_lammps_agreement_uses_the_t_factor_of_the_two_dofs():
+    def rows(err_b, dof_b, err_l, dof_l, diff):
+        base = {"scene": "s", "threads": 1, "particle_steps_per_s": 1.0}
+        b = base | {"engine": "bagnold"} | {q: 1.0 + diff for q in "SPT"} \
+            | {q + "_err": err_b for q in "SPT"} | {q + "_dof": dof_b for q in "SPT"}
+        l = base | {"engine": "lammps"} | {q: 1.0 for q in "SPT"} \
+            | {q + "_err": err_l for q in "SPT"} | {q + "_dof": dof_l for q in "SPT"}
+        return [b, l]
+    # z = 2.4 combined stderr: beyond 2, but within k(6 dof) = 2.517 (two stderrs of 3 dof each)
+    a = rb.agreement(rows(0.1, 3.0, 0.1, 3.0, 2.4 * math.hypot(0.1, 0.1)))[0]
+    assert a["z"] == pytest.approx(2.4) and a["k"] == pytest.approx(2.5165, abs=1e-3) and a["agree"]
+    # without dof (an older summary, and exact LAMMPS errors) the factor is z = 2: differs
+    a = rb.agreement(rows(0.1, None, 0.1, None, 2.4 * math.hypot(0.1, 0.1)))[0]
+    assert a["k"] == 2.0 and not a["agree"]
 
 
 def test_data_and_input_files_are_well_formed(tmp_path):

@@ -31,16 +31,27 @@ K_RULE = ("k = z for an exact stderr, else the Student-t quantile at the two-sid
           "+-z sigma with the stderr's dof (Welch-Satterthwaite when combined)")
 
 
+def combined_dof(*errors: tuple[float, float | None]) -> float | None:
+    """Welch-Satterthwaite dof (sum s_i^2)^2 / sum(s_i^4 / dof_i) of the variance sum s_i^2 of
+    (stderr, dof) pairs; dof None means exact (infinite dof). None when every part is exact (or
+    the sum is 0): the combined stderr is then exact too. Experiment checks that combine stderrs
+    themselves (a fit, an extrapolation) use it to carry one (stderr, dof) pair into k_factor."""
+    var = sum(s * s for s, _ in errors)
+    denom = sum(s ** 4 / d for s, d in errors if d is not None and d > 0)
+    if var <= 0 or denom <= 0:
+        return None
+    return var * var / denom
+
+
 def k_factor(z: float, *errors: tuple[float, float | None]) -> float:
     """Multiplier of the (combined) stderr for a verdict at the confidence of +-z sigma.
 
     `errors` are (stderr, dof) pairs; dof None means exact (infinite dof). The combined variance
-    sum s_i^2 has Welch-Satterthwaite dof (sum s_i^2)^2 / sum(s_i^4 / dof_i)."""
-    var = sum(s * s for s, _ in errors)
-    denom = sum(s ** 4 / d for s, d in errors if d is not None and d > 0)
-    if var <= 0 or denom <= 0:
+    sum s_i^2 has the Welch-Satterthwaite dof of `combined_dof`."""
+    nu = combined_dof(*errors)
+    if nu is None:
         return z
-    return float(stats.t.ppf(stats.norm.cdf(z), var * var / denom))
+    return float(stats.t.ppf(stats.norm.cdf(z), nu))
 
 
 def make_row(exp: str, check: str, *, value=None, stderr=None, reference=None, reference_stderr=None,
@@ -254,9 +265,7 @@ def monotonic(cx: _Ctx, recs: list[Record]) -> list[dict]:
                 ms = [measure(levels[x][k]) for k in common]
                 se = math.sqrt(sum(e * e for _, e, _ in ms)) / len(ms)
                 # dof of the mean's stderr: Welch-Satterthwaite over the points (None if exact)
-                kd = [(e, dd) for _, e, dd in ms]
-                den = sum(e ** 4 / dd for e, dd in kd if dd)
-                dof = (sum(e * e for e, _ in kd) ** 2 / den) if den > 0 else None
+                dof = combined_dof(*((e, dd) for _, e, dd in ms))
                 agg[x] = (float(np.mean([m for m, _, _ in ms])), se, dof)
         except (MissingQuantity, TheoryError) as exc:
             rows.append(cx.failed("", str(exc)))
