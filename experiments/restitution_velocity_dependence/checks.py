@@ -9,10 +9,12 @@ scatter exceeds the error bars (never deflated).
 Degrees of freedom of stderr_n^2 (for the shared Student-t factor k_factor of
 bagnold_pipeline.checks, at the confidence of z = 2): n = sum_i c_i y_i is linear in the points, so
 the covariance stderr_n^2 = sum_i c_i^2 sy_i^2 has the Welch-Satterthwaite dof nu_w of its terms
-(c_i sy_i, dof_i of point i's stderr). When chi2 inflates it, stderr_n^2 = cov * chi2/(m - 2) is a
-product of two independent estimates; their relative variances 2/nu add, so
-nu = 1 / (1/nu_w + 1/(m - 2)) (m - 2 = 2 for the four rates of the full profile: an inflated
-exponent stderr is worth < 2 dof, and its k is large accordingly).
+(c_i sy_i, dof_i of point i's stderr). When chi2 inflates it, stderr_n^2 = cov * chi2/(m - 2) no
+longer depends on the scale of the sy (cov ~ sy^2, chi2 ~ 1/sy^2; they only weight the points):
+it is the residual-variance estimate of an ordinary regression, with m - 2 dof (the textbook
+t_{m-2} of a fitted slope). m - 2 = 2 for the four rates of the full profile, so an inflated
+exponent stderr gets k = t^-1(Phi(2), 2) = 4.53: four points cannot say more about a curved
+ln p_xy(ln gammadot). (4 in the quick profile: 3 seeds x 2 rates.)
 
 Minimum: vertex of the parabola in (nu, ln S) through the lowest point and its two neighbours,
 its stderr from 400 resamplings of the three S values within their stderrs: the same estimator
@@ -57,7 +59,7 @@ def exponent(recs):
     c = (cov @ A.T * w)[1]  # n = c . y
     nu = combined_dof(*((abs(ci) * si, di if di > 0 else None) for ci, si, di in zip(c, sy, dofs)))
     if inflated:
-        nu = 1.0 / ((1.0 / nu if nu else 0.0) + 1.0 / dof)
+        nu = float(dof)
     return float(beta[1]), math.sqrt(cov[1, 1]) * infl, len(x), nu, inflated
 
 

@@ -78,12 +78,12 @@ def _write_points_csv(path: pathlib.Path, records: list[Record], keys: dict[int,
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["point", "group", "status", "cached", "wall_s", "cache_key", *params,
-                    *[c for n in names for c in (n, f"{n}_stderr")]])
+                    *[c for n in names for c in (n, f"{n}_stderr", f"{n}_dof")]])
         for r in records:
             vals = []
             for n in names:
                 q = r.result.summary.get("steady", {}).get(n, {}) if r.ok else {}
-                vals += [q.get("mean", ""), q.get("stderr", "")]
+                vals += [q.get("mean", ""), q.get("stderr", ""), q.get("dof", "")]
             w.writerow([r.id, r.point.group, "ok" if r.ok else "failed",
                         r.result.cached if r.result else "", f"{r.result.wall_s:.2f}" if r.result else "",
                         keys[id(r)], *[r.point.params.get(p, "") for p in params], *vals])
