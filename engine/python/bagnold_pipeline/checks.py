@@ -262,7 +262,7 @@ def monotonic(cx: _Ctx, recs: list[Record]) -> list[dict]:
         try:
             agg = {}
             for x in xs:
-                ms = [measure(levels[x][k]) for k in common]
+                ms = [measure(levels[x][k]) for k in sorted(common)]  # fixed order: same sums, same bits
                 se = math.sqrt(sum(e * e for _, e, _ in ms)) / len(ms)
                 # dof of the mean's stderr: Welch-Satterthwaite over the points (None if exact)
                 dof = combined_dof(*((e, dd) for _, e, dd in ms))
