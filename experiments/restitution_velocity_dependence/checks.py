@@ -111,7 +111,7 @@ def extra_checks(ctx):
     name = "Bagnold: p_xy ~ gammadot^2 with constant e (K1 = 1e6)"
     origin = ("Bagnold scaling holds exactly for rigid spheres with constant e (dimensional analysis, "
               "REFERENCES.md 2); margin 0: only k stderr of the fitted exponent (confidence of z = 2, "
-              "dof of the fit: module docstring)")
+              "dof of the fit: docstring of experiments/restitution_velocity_dependence/checks.py)")
     f = fits["const_stiff"]
     if f:
         n, sn, m, nu, _ = f
@@ -146,8 +146,8 @@ def extra_checks(ctx):
 
     # 3. velocity-dependent e: exponent below 2, and below the constant-e exponent.
     name = "e(v): exponent of p_xy(gammadot) below 2"
-    origin = (f"qualitative claim; margin 0 | rule: 2 - n > k stderr_n, z = {Z:g} (dof of the fit: module "
-              f"docstring); {K_RULE}")
+    origin = (f"qualitative claim; margin 0 | rule: 2 - n > k stderr_n, z = {Z:g} (dof of the fit: docstring of "
+              f"experiments/restitution_velocity_dependence/checks.py); {K_RULE}")
     fv = fits["var_stiff"]
     if fv:
         k = k_factor(Z, (fv[1], fv[3]))
