@@ -123,7 +123,7 @@ class ContactForces {
     AngVec<D>* tau = kTorque ? p.tau.data() : nullptr;
     if (threads <= 1) {  // inline, outside the OpenMP runtime (parallel.hpp says why)
       if (!Zeroed) clear(p.f.data(), tau, 0, n);
-      pair_rows<Measure>(p, box, nl, dt, 0, n, p.f.data(), tau, tally, vel);
+      pairs_in<Measure>(p, box, nl, dt, 0, nl.n_pairs(), p.f.data(), tau, tally, vel);
       wall_rows<Measure>(p, dt, 0, n, tally, vel);
       finish(std::size_t{0}, n);
       return;
@@ -139,10 +139,12 @@ class ContactForces {
       if (t > 0 || !Zeroed) clear(f, my_tau, 0, n);
       ContactTally<D>* my_tally = Measure ? &tallies[t] : nullptr;
 #pragma omp barrier
-      // Rows in contiguous blocks; a pair (i, j) writes to i and j, so each thread sums into its
-      // own buffer and the buffers are added in thread order below.
-      pair_rows<Measure>(p, box, nl, dt, block_begin(n, team, t), block_begin(n, team, t + 1), f, my_tau,
-                         my_tally, vel);
+      // Pairs in equal contiguous blocks (not rows: in a half list of randomly ordered slots the
+      // first half of the rows holds three quarters of the pairs); a pair (i, j) writes to i and j,
+      // so each thread sums into its own buffer and the buffers are added in thread order below.
+      const std::size_t n_pairs = nl.n_pairs();
+      pairs_in<Measure>(p, box, nl, dt, block_begin(n_pairs, team, t), block_begin(n_pairs, team, t + 1), f,
+                        my_tau, my_tally, vel);
 #pragma omp barrier
       const std::size_t lo = block_begin(n, team, t), hi = block_begin(n, team, t + 1);
       for (std::size_t i = lo; i < hi; ++i) {
@@ -192,9 +194,9 @@ class ContactForces {
   }
 
   template <bool Measure, class Velocity>
-  void pair_rows(const Particles<D>& p, const Box<D>& box, const NeighbourList<D>& nl, double dt,
-                 std::size_t lo, std::size_t hi, Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally,
-                 const Velocity velocity) {
+  void pairs_in(const Particles<D>& p, const Box<D>& box, const NeighbourList<D>& nl, double dt,
+                std::size_t k_lo, std::size_t k_hi, Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally,
+                const Velocity velocity) {
     // Private copies of the box and the laws: the loop stores doubles (forces) through pointers,
     // and any double the compiler cannot prove private (a member, a referenced object) would be
     // reloaded after every store.
@@ -207,9 +209,9 @@ class ContactForces {
     const Vec<D>* const x = p.x.data();
     const double* const radius = p.radius.data();
     PairHistory* const history = history_.data();
-    // One flat loop over the pairs of rows [lo, hi), not a loop per row: rows hold 0-3 pairs, and
+    // One flat loop over the pairs [k_lo, k_hi), not a loop per row: rows hold 0-3 pairs, and
     // the inner loop's unpredictable trip count cost a branch miss per row.
-    for (std::uint32_t k = nl.row_start[lo], end = nl.row_start[hi]; k < end; ++k) {
+    for (std::size_t k = k_lo; k < k_hi; ++k) {
       PairHistory* h = kHistory ? history + k : nullptr;
       const std::uint32_t i = owner[k], j = partner[k];
       // the list keeps each pair's image current (general image() in the reference)
