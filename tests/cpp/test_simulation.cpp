@@ -225,7 +225,8 @@ TEST(Simulation, ResultsDoNotDependOnParticleOrder) {
 // The contact loop applies the image shift each listed pair got at the list build
 // (NeighbourList::shift), refreshed only when a particle is re-inserted through a face or the
 // Lees-Edwards offset wraps by L_x. Invariant: after every step each stored shift is the nearest
-// image, i.e. what the list would compute from scratch; and the forces equal the all-pairs ones.
+// image, i.e. what the list would compute from scratch; and the forces equal the all-pairs ones
+// (checked every 250 steps: this also tests the skin rule, a missed pair would differ).
 TEST(Simulation, StoredPairImagesStayTheNearestImageThroughWrapsAndOffsetWraps) {
   Gas g = elastic_gas(150, 0.3, 7);
   g.box.set_shear_rate(1.0);
@@ -233,10 +234,21 @@ TEST(Simulation, StoredPairImagesStayTheNearestImageThroughWrapsAndOffsetWraps) 
   const LinearSpringDashpot law{1.0e4, 0.8};
   LinearSmooth sim(g.p, g.box, law, {}, law.contact_time(0.5, 0.25, 1.0) / 50, 0.1);
   const double lx = sim.box().length()[0];
-  int offset_wraps = 0, mismatches = 0;
+  int offset_wraps = 0, mismatches = 0, force_mismatches = 0;
   double last_offset = sim.box().offset();
+  const auto forces_differ = [&sim]() {
+    Particles<3> listed = sim.particles(), ref = sim.particles();
+    auto forces = sim.forces();
+    forces.compute<false>(listed, sim.box(), sim.neighbours(), sim.dt());
+    forces.compute_all_pairs_reference(ref, sim.box(), sim.dt());
+    int bad = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i)
+      for (int d = 0; d < 3; ++d) bad += listed.f[i][d] != ref.f[i][d];
+    return bad;
+  };
   for (int s = 0; s < 6000; ++s) {
     sim.step();
+    if (s % 250 == 0) force_mismatches += forces_differ();
     if (sim.box().offset() < last_offset) ++offset_wraps;
     last_offset = sim.box().offset();
     const auto& nl = sim.neighbours();
@@ -251,10 +263,5 @@ TEST(Simulation, StoredPairImagesStayTheNearestImageThroughWrapsAndOffsetWraps) 
   // the particles crossed the faces many times: the list was refreshed for re-inserted particles
   EXPECT_GT(sim.box().offset_unwrapped(), 2.0 * lx);
 
-  Particles<3> listed = sim.particles(), ref = sim.particles();
-  auto forces = sim.forces();
-  forces.compute<false>(listed, sim.box(), sim.neighbours(), sim.dt());
-  forces.compute_all_pairs_reference(ref, sim.box(), sim.dt());
-  for (std::size_t i = 0; i < ref.size(); ++i)
-    for (int d = 0; d < 3; ++d) EXPECT_EQ(listed.f[i][d], ref.f[i][d]) << "particle " << i;
+  EXPECT_EQ(force_mismatches + forces_differ(), 0) << "list forces differ from the all-pairs ones";
 }

@@ -5,14 +5,19 @@
 // compressed rows (row_start[i] .. row_start[i+1] index `partner`). A pair is listed when its
 // nearest-image gap is below `skin`: |dr| < r_i + r_j + skin.
 //
-// Rebuild rule (checked every step by `needs_rebuild`; Simulation's drift pass feeds `add_drift`
-// and `end_track`): each particle accumulates its displacement
-// relative to the streaming flow, D_i = integral (v_i - u(y_i)) dt, since the last build. Any pair
-// separation then changes by at most |D_i| + |D_j| + gamma_dot * h * t, where h bounds the pair's
-// y separation (cutoff + skin) and t is the time since the build (the relative streaming motion of
+// Rebuild rule (checked every step by `needs_rebuild`; Simulation's drift pass reports each
+// step's largest flow-relative speed to `add_step`): a particle's displacement relative to the
+// streaming flow since the last build, D_i = integral (v_i - u(y_i)) dt, is bounded by
+// B = sum over steps of max_i |v_i - u(y_i)| dt. Any pair separation then changes by at most
+// |D_i| + |D_j| + gamma_dot * h * t <= 2 B + gamma_dot h t, where h bounds the pair's y
+// separation (cutoff + skin) and t is the time since the build (the relative streaming motion of
 // two particles at most h apart in y, including pairs seen through a Lees-Edwards image). The list
-// is rebuilt when  2 max|D| + gamma_dot h t > safety * skin  (safety = 0.9 covers the O(dt^2)
-// error of sampling u at the end of each step). Without shear this is the usual half-skin rule.
+// is rebuilt when  2 B + gamma_dot h t > safety * skin  (safety = 0.9 covers the O(dt^2) error of
+// sampling u at the end of each step). Without shear this is the half-skin rule on the speed bound.
+// B replaced a per-particle D_i (3 loads and 3 stores per particle-step): between two builds
+// (~100 steps) a fast particle moves nearly ballistically, so the bound rebuilt as often as the
+// exact max |D_i| in the side-by-side scenes (127 vs 126 and 127 vs 123 builds in strain 2;
+// forces and results do not depend on when the list is rebuilt).
 //
 // Cells across a Lees-Edwards face: the image row is displaced by the current offset, so the x
 // range of neighbour cells is shifted and widened from 3 to 4 columns there. Candidate cells are
@@ -91,33 +96,15 @@ class NeighbourList {
       std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
     index_by_partner(n);
     refresh_all_shifts(p, box);
-    drift_.assign(n, Vec<D>::Zero());
     time_since_build_ = 0.0;
-    max_drift_ = 0.0;
+    speed_bound_ = 0.0;
     ++n_builds_;
   }
 
-  /// Add particle i's flow-relative displacement over one step, (v - u_x x_hat) dt for velocity v
-  /// and streaming speed u_x; returns |D_i|^2 since the build. Component by component, in
-  /// registers: mixing packed and scalar stores of one small vector stalled store forwarding
-  /// (a third of the drift pass in perf).
-  BAGNOLD_FORCE_INLINE double add_drift(std::size_t i, const double* v, double u_x, double dt) {
-    return add_drift(drift_[i].data(), v, u_x, dt);
-  }
-  /// The same on a raw slot of `drift_data()`, for loops that hoist the array pointer.
-  BAGNOLD_FORCE_INLINE static double add_drift(double* d, const double* v, double u_x, double dt) {
-    double sum = 0.0;
-    for (int k = 0; k < D; ++k) {
-      d[k] += (k == 0 ? v[k] - u_x : v[k]) * dt;
-      sum += d[k] * d[k];
-    }
-    return sum;
-  }
-  /// D components of particle i's accumulated drift start at drift_data() + D i.
-  double* drift_data() { return drift_.data()->data(); }
-  /// Close one step's tracking: the largest |D_i|^2 of its add_drift calls, and the step length.
-  void end_track(double max_drift_squared, double dt) {
-    max_drift_ = std::sqrt(max_drift_squared);
+  /// Close one step: the largest squared flow-relative speed |v_i - u(y_i)|^2 of the step's
+  /// particles, and the step length (see the rebuild rule above).
+  void add_step(double max_relative_speed_squared, double dt) {
+    speed_bound_ += std::sqrt(max_relative_speed_squared) * dt;
     time_since_build_ += dt;
   }
 
@@ -141,7 +128,7 @@ class NeighbourList {
   bool needs_rebuild(const Box<D>& box) const {
     if (row_start.empty()) return true;
     const double shear_term = std::abs(box.shear_rate()) * cutoff_ * time_since_build_;
-    return 2.0 * max_drift_ + shear_term > 0.9 * skin_;
+    return 2.0 * speed_bound_ + shear_term > 0.9 * skin_;
   }
 
   /// Map per-pair data from the previous list to the current one; new pairs get T{}.
@@ -301,8 +288,7 @@ class NeighbourList {
   std::vector<int> stencil_cells_;
   std::vector<std::uint32_t> prev_row_start_, prev_partner_;
   std::vector<std::uint32_t> by_partner_start_, by_partner_;  ///< pairs of each particle as partner j
-  std::vector<Vec<D>> drift_;
-  double max_drift_ = 0.0;
+  double speed_bound_ = 0.0;  ///< B of the rebuild rule
   double time_since_build_ = 0.0;
   std::size_t n_builds_ = 0;
 };

@@ -5,11 +5,13 @@
 //   1. half kick    v_half = v + dt/2 (f/m + g),  w_half = w + dt/2 tau/I  (free particles only)
 //   2. drift        x += v_half dt, wrapped through the box only if it left (Lees-Edwards
 //                   re-insertion)
-//   3. neighbours   accumulate the flow-relative displacement for the skin rule
-//   4. predict      v* = v_half + dt/2 a(t), the velocity the contact loop sees; zero f, tau
-//                   (1-4 are one pass over the particles, kick_drift_predict)
+//   3. neighbours   the step's largest flow-relative speed, for the skin rule
+//   4. predict      f(t), tau(t) kept for v* = v_half + dt/2 a(t), the velocity the contact
+//                   loop sees (computed there, per touching pair); f, tau cleared
+//                   (1-4: one pass over the particles and a buffer swap, kick_drift_predict)
 //   5. box advance  the Lees-Edwards offset moves by gamma_dot L_y dt; rebuild the list if the
-//                   skin rule says so (history is carried over); forces f(t+dt), tau(t+dt) from
+//                   skin rule says so (history is carried over), else refresh the pairs' stored
+//                   images if the offset wrapped; forces f(t+dt), tau(t+dt) from
 //                   the contact loop (with a tally when measuring)
 //   6. half kick    v(t+dt) = v_half + dt/2 a(t+dt), by the contact loop's threads for their own
 //                   slots (correct_slots)
@@ -194,7 +196,7 @@ class Simulation {
   // Steps 1, 2 and 4 (tracking) of the header in one pass over the particles (five passes
   // before: 25 % of a 1000-sphere run's instructions):
   //   v_half = v + dt/2 a(t),  x += v_half dt (wrapped only if it left the box),
-  //   D_i += (v_half - u(x)) dt;  p.v holds v_half until the correction.
+  //   max |v_half - u(y)| for the skin rule;  p.v holds v_half until the correction.
   // The contact loop sees the predicted end-of-step velocity v* = v_half + dt/2 a(t) rather than
   // the half-step velocity (PredictedVelocity computes it from f(t), kept in f_old_, only for the
   // touching pairs that need it); `correct` then gives exactly the velocity-Verlet
@@ -220,7 +222,6 @@ class Simulation {
     pass.x = p_.x.data()->data();
     pass.v = p_.v.data()->data();
     pass.f = p_.f.data()->data();
-    pass.drift = nl_.drift_data();
     pass.inv_mass = p_.inv_mass.data();
     pass.fixed = p_.fixed.data();
     if constexpr (kRotation) {
@@ -230,28 +231,29 @@ class Simulation {
     }
     wrap_slots_.resize(n);
     std::size_t n_wrap = 0;
-    double max_drift2 = 0.0;
+    double max_c2 = 0.0;
     if (threads_ <= 1) {
-      max_drift2 = drift_slots(pass, 0, n, wrap_slots_.data(), n_wrap);
+      max_c2 = drift_slots(pass, 0, n, wrap_slots_.data(), n_wrap);
     } else {
       // each thread notes its wrapped slots in its own block of wrap_slots_, starting at its lo
       std::vector<std::size_t> wrap_count(static_cast<std::size_t>(threads_), 0), wrap_lo(wrap_count);
-#pragma omp parallel num_threads(threads_) reduction(max : max_drift2)
+#pragma omp parallel num_threads(threads_) reduction(max : max_c2)
       {
         const int team = omp_get_num_threads(), t = omp_get_thread_num();
         const std::size_t lo = block_begin(n, team, t);
         wrap_lo[t] = lo;
-        max_drift2 = drift_slots(pass, lo, block_begin(n, team, t + 1), wrap_slots_.data() + lo, wrap_count[t]);
+        max_c2 = drift_slots(pass, lo, block_begin(n, team, t + 1), wrap_slots_.data() + lo, wrap_count[t]);
       }
       for (int t = 0; t < threads_; ++t) {  // gather the per-thread lists (rarely non-empty)
         for (std::size_t k = 0; k < wrap_count[t]; ++k) wrap_slots_[n_wrap++] = wrap_slots_[wrap_lo[t] + k];
       }
     }
-    nl_.end_track(max_drift2, dt_);
+    nl_.add_step(max_c2, dt_);
     // Re-insertion through the faces (Lees-Edwards: x shifted, v_x changed by -/+ gamma_dot L_y),
     // after the pass: a call inside it would make every value live across the call spill to the
-    // stack on every iteration (all SSE registers are caller-saved). The drift was tracked with
-    // the unwrapped position and velocity; v - u(y) is the same on both sides of a face.
+    // stack on every iteration (all SSE registers are caller-saved). The skin rule's speed was
+    // taken with the unwrapped position and velocity; v - u(y) is the same on both sides of a
+    // face. A re-inserted particle's pairs get their stored images refreshed.
     for (std::size_t k = 0; k < n_wrap; ++k) {
       box_.wrap(p_.x[wrap_slots_[k]], p_.v[wrap_slots_[k]]);
       nl_.refresh_shifts_of(wrap_slots_[k], p_, box_);
@@ -276,7 +278,6 @@ class Simulation {
     double* x;
     double* v;
     const double* f;
-    double* drift;
     double* w = nullptr;
     const double* tau = nullptr;
     const double* inv_mass;
@@ -285,11 +286,11 @@ class Simulation {
   };
 
   // The pass over slots [lo, hi); notes slots that left the box in to_wrap[0..n_wrap); returns
-  // the largest |D_i|^2.
+  // the largest |v_half - u(y)|^2.
   static double drift_slots(const DriftPass pass, std::size_t lo, std::size_t hi, std::uint32_t* to_wrap,
                             std::size_t& n_wrap) {
     const double h = pass.h, dt = pass.dt;
-    double max_drift2 = 0.0;
+    double max_c2 = 0.0;
     std::size_t wrapped = 0;
     for (std::size_t i = lo; i < hi; ++i) {
       double* __restrict x = pass.x + D * i;
@@ -315,10 +316,15 @@ class Simulation {
         for (int k = 0; k < A; ++k) w[k] += c * tau[k];
       }
       const double u_x = pass.gamma_dot * (x[1] - pass.y_centre);
-      max_drift2 = std::max(max_drift2, NeighbourList<D>::add_drift(pass.drift + D * i, vh, u_x, dt));
+      double c2 = 0.0;  // |v_half - u|^2, for the list's skin rule
+      for (int k = 0; k < D; ++k) {
+        const double c = k == 0 ? vh[k] - u_x : vh[k];
+        c2 += c * c;
+      }
+      max_c2 = std::max(max_c2, c2);
     }
     n_wrap = wrapped;
-    return max_drift2;
+    return max_c2;
   }
 
   // The velocities the contact laws see during a step: v* = v_half + dt/2 a(t) and
