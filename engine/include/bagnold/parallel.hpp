@@ -18,22 +18,4 @@ inline std::size_t block_begin(std::size_t n, int threads, int t) {
   return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
 }
 
-/// The largest of body(i) over [0, n) (0 when n == 0); body returns a double >= 0.
-template <class Body>
-double max_over_slots(int threads, std::size_t n, Body&& body) {
-  double m = 0.0;
-  if (threads <= 1) {
-    for (std::size_t i = 0; i < n; ++i) m = std::max(m, body(i));
-    return m;
-  }
-#pragma omp parallel num_threads(threads) reduction(max : m)
-  {
-    // the team may be smaller than asked for: split over the threads actually running
-    const int team = omp_get_num_threads(), t = omp_get_thread_num();
-    const std::size_t end = block_begin(n, team, t + 1);
-    for (std::size_t i = block_begin(n, team, t); i < end; ++i) m = std::max(m, body(i));
-  }
-  return m;
-}
-
 }  // namespace bagnold
