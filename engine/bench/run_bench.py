@@ -273,11 +273,26 @@ def parse_lammps_loop(log_text: str) -> tuple[float, int, int, int]:
     return float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))
 
 
+# Serial runs of both engines are pinned to one CPU (the same one): on this project's 2-vCPU
+# machines the two vCPUs were measured to differ in speed, by 35-45 % and not always the same
+# one faster (the same 1-thread run: 7.6e7 vs 4.3-5.0e7 particle-steps/s on vCPU 0 vs 1 one
+# hour, 5.4e7 vs 7.3e7 the next; `cpu_rates` below repeats the probe on every run), so an
+# unpinned serial run was timed on whichever vCPU the scheduler picked.
+PIN_CPU = "0"
+
+
+def pinned(cmd: list[str], workers: int) -> list[str]:
+    """cmd run on PIN_CPU when it is serial and taskset exists (util-linux); else unchanged."""
+    if workers == 1 and shutil.which("taskset"):
+        return ["taskset", "-c", PIN_CPU] + cmd
+    return cmd
+
+
 def run_lammps(workdir: Path, p: dict, x, v, box_length, tilt: float, steps: int, nprocs: int = 1) -> dict:
     workdir.mkdir(parents=True, exist_ok=True)
     write_lammps_data(workdir / "data.lmp", x, v, box_length, tilt, shear_rate=p["shear_rate"])
     write_lammps_input(workdir / "in.shear", "data.lmp", p, steps, "samples.txt")
-    cmd = [LMP, "-in", "in.shear", "-log", "log.lammps", "-screen", "none"]
+    cmd = pinned([LMP, "-in", "in.shear", "-log", "log.lammps", "-screen", "none"], nprocs)
     env = dict(os.environ)
     if nprocs > 1:
         cmd = ["mpirun", "--oversubscribe", "-np", str(nprocs)] + cmd
@@ -318,6 +333,7 @@ def run_bagnold(workdir: Path, toml: str, threads: int, extra: list[str] = (), o
     if out_h5:
         cmd += ["--out", "state.h5"]
     cmd += [a for kv in extra for a in ("--set", kv)]
+    cmd = pinned(cmd, threads)
     env = dict(os.environ) | (PASSIVE if threads > 1 else {})
     r = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, env=env)
     if r.returncode != 0:
@@ -358,9 +374,27 @@ def bagnold_obs(summary: dict) -> dict:
     return {"S": st["S"], "P": st["P"], "T": st["T_star"]}
 
 
+def interleaved_serial_speeds(work: Path, p: dict, x, v, box, offset, reps: int, strain: float) -> dict:
+    """Serial particle-steps/s of both engines from `reps` short runs (`strain`) alternating
+    Bagnold, LAMMPS, Bagnold, ... on the same pinned CPU: the speed of a vCPU here drifts by tens
+    of per cent within minutes, and one long run of each engine in sequence let that drift into
+    the ratio."""
+    out = {"bagnold": [], "lammps": []}
+    steps = math.ceil(strain / (p["shear_rate"] * p["dt"]) - 1e-9)
+    for r in range(reps):
+        s = run_bagnold(work / f"speed_b{r}", bagnold_toml(p, strain, 0.5 * strain), 1)
+        out["bagnold"].append(s["particle_steps_per_s"])
+        lr = run_lammps(work / f"speed_l{r}", p, x, v, box, offset, steps, 1)
+        out["lammps"].append(lr["atoms"] * lr["steps"] / lr["loop_s"])
+    return out
+
+
 def compare_scene(work: Path, nu: float, mu: float, strain: float, transient: float, threads: list[int],
-                  lammps_procs: list[int], parallel_strain: float, log=print) -> list[dict]:
-    """Rows for one scene. 1 thread / 1 rank run `strain`; parallel runs (timing first) run
+                  lammps_procs: list[int], parallel_strain: float, log=print, speed_reps: int = 3,
+                  speed_strain: float = 2.0) -> list[dict]:
+    """Rows for one scene. 1 thread / 1 rank run `strain` for the stresses; their speed is the
+    median of `speed_reps` interleaved short runs (interleaved_serial_speeds; the long run's own
+    rate is kept as long_run_particle_steps_per_s). Parallel runs (timing first) run
     `parallel_strain` (their S, P, T* have correspondingly larger errors)."""
     p = scene_params(nu, mu)
     toml = bagnold_toml(p, strain, transient)
@@ -384,6 +418,18 @@ def compare_scene(work: Path, nu: float, mu: float, strain: float, transient: fl
         rows.append(row(p["name"], "lammps", n, p, speed, obs, steps=r["steps"], wall_s=r["loop_s"], strain=run_strain,
                         transient_strain=transient, parallel="MPI ranks" if n > 1 else "serial"))
         log(f"  lammps   {p['name']} ranks={n}: {speed:.3g} particle-steps/s")
+    if speed_reps > 0:
+        speeds = interleaved_serial_speeds(work / p["name"] / "speed", p, x, v, box, offset, speed_reps, speed_strain)
+        for r in rows:
+            if r["threads"] == 1:
+                reps = speeds[r["engine"]]
+                r["long_run_particle_steps_per_s"] = r["particle_steps_per_s"]
+                r["particle_steps_per_s"] = float(np.median(reps))
+                r["speed_reps"] = reps
+                r["speed_rule"] = (f"median of {len(reps)} interleaved serial runs of strain {speed_strain}, "
+                                   f"pinned to CPU {PIN_CPU}")
+        log(f"  serial speeds, interleaved: bagnold {[f'{x:.3g}' for x in speeds['bagnold']]}, "
+            f"lammps {[f'{x:.3g}' for x in speeds['lammps']]}")
     return rows
 
 
@@ -470,6 +516,24 @@ def benchmark_figures(bench: dict) -> dict:
 # ---------------------------------------------------------------------------------------------
 
 
+def cpu_rates(work: Path) -> dict:
+    """The same short 1-thread Bagnold run (1000 smooth spheres, nu 0.3, strain 0.5) pinned to
+    each CPU in turn: particle-steps/s by CPU, to show how alike the CPUs are."""
+    if not shutil.which("taskset"):
+        return {}
+    p = scene_params(0.3, 0.0)
+    out = {}
+    for cpu in range(os.cpu_count() or 1):
+        d = work / f"cpu{cpu}"
+        d.mkdir(parents=True, exist_ok=True)
+        (d / "scene.toml").write_text(bagnold_toml(p, 0.5, 0.2))
+        cmd = ["taskset", "-c", str(cpu), str(bagnold_exe()), "run", "scene.toml", "--summary", "summary.json",
+               "--quiet"]
+        if subprocess.run(cmd, cwd=d, capture_output=True).returncode == 0:
+            out[str(cpu)] = json.loads((d / "summary.json").read_text())["particle_steps_per_s"]
+    return out
+
+
 def machine() -> dict:
     cpu = "unknown"
     for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -508,6 +572,11 @@ particle_steps_per_s, S, S_err, S_dof, P, P_err, P_dof, T, T_err, T_dof, ...), `
 Student-t factor k and the verdict |z| <= k, the benchmark figures and the machine at start and
 end). Errors: the engine's blocking rule for both engines (LAMMPS series through its Python
 mirror, engine/bench/stderr_estimators.py), dof 3-6 per stderr.
+
+Serial runs of both engines are pinned to CPU {PIN_CPU} (taskset); the serial speeds in the table
+are medians of {1 if args.quick else 3} interleaved short runs per engine (Bagnold, LAMMPS, Bagnold, ...;
+`speed_reps` in lammps_comparison.json), the stresses come from the one long run of each. The same 1-thread run pinned
+to each CPU, particle-steps/s: {info.get('one_thread_rate_by_cpu', {})}.
 
 Side-by-side: strain {args.strain} (transient {args.transient} discarded), 1000 spheres,
 e = 0.8, k_star = 1e5, dt = t_c/50, sampled every 20 steps; the scene mapping, the
@@ -588,10 +657,13 @@ def main(argv=None) -> int:
     print(f"== Side-by-side with LAMMPS: strain {args.strain}, transient {args.transient} ==", flush=True)
     rows = []
     with tempfile.TemporaryDirectory(prefix="bagnold_bench_") as tmp:
+        info["one_thread_rate_by_cpu"] = cpu_rates(Path(tmp) / "cpu_rates")
+        print(f"1-thread rate by CPU: {info['one_thread_rate_by_cpu']}", flush=True)
         for nu in (0.3, 0.5):
             for mu in (0.0, 0.5):
                 rows += compare_scene(Path(tmp), nu, mu, args.strain, args.transient, [1, 2], lammps_ranks,
-                                      args.parallel_strain, log=lambda s: print(s, flush=True))
+                                      args.parallel_strain, log=lambda s: print(s, flush=True),
+                                      speed_reps=1 if args.quick else 3, speed_strain=0.3 if args.quick else 2.0)
         if args.keep_work:
             shutil.copytree(tmp, args.out / "work", dirs_exist_ok=True)
     agree = agreement(rows)
