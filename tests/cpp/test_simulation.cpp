@@ -175,12 +175,19 @@ TEST(Simulation, ElasticGasHasNoSystematicEnergyDriftOver1e5Steps) {
   EXPECT_LT(std::abs(mean), 3.0 * se + 1e-5) << "mean final error " << mean << " +- " << se;
 }
 
-TEST(Simulation, ShearedGasConservesFluctuationMomentum) {
-  Gas g = elastic_gas(150, 0.3, 4);
+// 150 inelastic smooth spheres at nu = 0.3 in simple shear (gamma_dot = 1), streaming profile
+// added to the gas's fluctuations, dt = t_c/50, skin 0.1.
+LinearSmooth sheared_gas(std::uint64_t seed) {
+  Gas g = elastic_gas(150, 0.3, seed);
   g.box.set_shear_rate(1.0);
   for (std::size_t i = 0; i < g.p.size(); ++i) g.p.v[i] += g.box.streaming_velocity(g.p.x[i]);
   const LinearSpringDashpot law{1.0e4, 0.8};
   LinearSmooth sim(g.p, g.box, law, {}, law.contact_time(0.5, 0.25, 1.0) / 50, 0.1);
+  return sim;
+}
+
+TEST(Simulation, ShearedGasConservesFluctuationMomentum) {
+  LinearSmooth sim = sheared_gas(4);
   for (int s = 0; s < 20000; ++s) sim.step();
   Vec3 mom = Vec3::Zero();
   double scale = 0.0;
@@ -228,11 +235,7 @@ TEST(Simulation, ResultsDoNotDependOnParticleOrder) {
 // image, i.e. what the list would compute from scratch; and the forces equal the all-pairs ones
 // (checked every 250 steps: this also tests the skin rule, a missed pair would differ).
 TEST(Simulation, StoredPairImagesStayTheNearestImageThroughWrapsAndOffsetWraps) {
-  Gas g = elastic_gas(150, 0.3, 7);
-  g.box.set_shear_rate(1.0);
-  for (std::size_t i = 0; i < g.p.size(); ++i) g.p.v[i] += g.box.streaming_velocity(g.p.x[i]);
-  const LinearSpringDashpot law{1.0e4, 0.8};
-  LinearSmooth sim(g.p, g.box, law, {}, law.contact_time(0.5, 0.25, 1.0) / 50, 0.1);
+  LinearSmooth sim = sheared_gas(7);
   const double lx = sim.box().length()[0];
   int offset_wraps = 0, mismatches = 0, force_mismatches = 0;
   double last_offset = sim.box().offset();
