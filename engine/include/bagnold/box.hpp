@@ -186,14 +186,6 @@ class Box {
     return out;
   }
 
-  /// True when x lies in the half-open box in every periodic dimension (nothing to wrap).
-  bool inside(const Vec<D>& x) const {
-    for (int d = 0; d < D; ++d) {
-      if (periodic_[d] && !(x[d] >= lo_[d] && x[d] < hi_[d])) return false;
-    }
-    return true;
-  }
-
   /// Bring a particle back into the box; returns the number of y crossings (signed) it made.
   int wrap(Vec<D>& x, Vec<D>& v) const {
     int crossings = 0;
