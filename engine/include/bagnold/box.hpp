@@ -144,9 +144,9 @@ class Box {
   /// The nearest image of j seen from i, for two particles inside the box. The y image and the
   /// z image follow from two comparisons each, without rounding; x still rounds, because the
   /// Lees-Edwards shift can take dr_x to (-2 L_x, 2 L_x). The comparisons are written as
-  /// `cond ? 1.0 : 0.0`, which GCC turns into a compare mask and an AND; a bool converted to
-  /// double took ~20 instructions per pair and dimension, and a rounding chain with a branch on
-  /// the sign of dx was the top stall of the contact loop (callgrind, perf).
+  /// `cond ? 1.0 : 0.0`, which GCC turns into a compare mask and an AND: about 5 instructions
+  /// per pair and dimension against 10 for a bool converted to double (callgrind of the contact
+  /// loop); a rounding chain with a branch on the sign of dx was its top stall (perf).
   BAGNOLD_FORCE_INLINE PairShift<D> nearest_shift(const Vec<D>& xi, const Vec<D>& xj) const {
     PairShift<D> s;
     double c0 = xi[0] - xj[0];

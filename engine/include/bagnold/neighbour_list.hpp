@@ -109,8 +109,8 @@ class NeighbourList {
   }
 
   /// Stored images. Each listed pair keeps the image shift it had at the build, so the contact
-  /// loop does no image arithmetic beyond applying it (a third of the loop's instructions
-  /// before). A pair's nearest image changes only when one of its particles is re-inserted
+  /// loop does no image arithmetic beyond applying it (half of the loop's instructions
+  /// before: callgrind, nu 0.5, reports/performance/PROFILE.md). A pair's nearest image changes only when one of its particles is re-inserted
   /// through a face, or when the Lees-Edwards offset wraps by L_x; Simulation calls these then.
   /// (Between those events a listed pair, closer than half a box side, keeps its nearest image.)
   void refresh_shifts_of(std::size_t i, const Particles<D>& p, const Box<D>& box) {

@@ -193,8 +193,8 @@ class Simulation {
   int threads() const { return threads_; }
 
  private:
-  // Steps 1, 2 and 4 (tracking) of the header in one pass over the particles (five passes
-  // before: 25 % of a 1000-sphere run's instructions):
+  // Steps 1-4 of the header in one pass over the particles (five passes before: 25 % of a
+  // 1000-sphere run's instructions):
   //   v_half = v + dt/2 a(t),  x += v_half dt (wrapped only if it left the box),
   //   max |v_half - u(y)| for the skin rule;  p.v holds v_half until the correction.
   // The contact loop sees the predicted end-of-step velocity v* = v_half + dt/2 a(t) rather than
@@ -236,7 +236,10 @@ class Simulation {
       max_c2 = drift_slots(pass, 0, n, wrap_slots_.data(), n_wrap);
     } else {
       // each thread notes its wrapped slots in its own block of wrap_slots_, starting at its lo
-      std::vector<std::size_t> wrap_count(static_cast<std::size_t>(threads_), 0), wrap_lo(wrap_count);
+      std::vector<std::size_t>& wrap_count = wrap_count_;
+      std::vector<std::size_t>& wrap_lo = wrap_lo_;
+      wrap_count.assign(static_cast<std::size_t>(threads_), 0);
+      wrap_lo.assign(static_cast<std::size_t>(threads_), 0);
 #pragma omp parallel num_threads(threads_) reduction(max : max_c2)
       {
         const int team = omp_get_num_threads(), t = omp_get_thread_num();
@@ -407,6 +410,7 @@ class Simulation {
   std::vector<Vec<D>> f_old_;      ///< f(t) during the step to t + dt (for v*)
   std::vector<AngVec<D>> tau_old_;
   std::vector<std::uint32_t> wrap_slots_;  ///< slots that left the box this step
+  std::vector<std::size_t> wrap_count_, wrap_lo_;  ///< per thread: its wrapped slots, its first slot
   std::int64_t step_ = 0;
   double time_ = 0.0;
   int threads_ = 1;
