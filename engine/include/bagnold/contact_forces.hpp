@@ -93,7 +93,27 @@ class ContactForces {
 
   /// Call after every neighbour-list build, so history follows its pair.
   void on_rebuild(const NeighbourList<D>& nl) {
-    if constexpr (kHistory) nl.carry_over(history_);
+    if constexpr (kHistory) {
+      nl.carry_over(history_);
+      on_prune(nl);
+    }
+  }
+
+  /// Call after every prune: the loop no longer visits the inactive pairs, so their history is
+  /// reset here (a pair touching at the last step cannot be a prune skin apart now, so this
+  /// normally finds them reset already; it keeps "not visited => not touching" exact).
+  void on_prune(const NeighbourList<D>& nl) {
+    if constexpr (kHistory) {
+      const std::uint32_t* next = nl.active.data();
+      const std::uint32_t* const end = next + nl.active.size();
+      for (std::size_t k = 0; k < history_.size(); ++k) {
+        if (next != end && *next == k) {
+          ++next;
+        } else {
+          history_[k] = PairHistory{};
+        }
+      }
+    }
   }
 
   /// Per-particle, per-wall history (resized when the wall count or N changes).
@@ -123,7 +143,7 @@ class ContactForces {
     AngVec<D>* tau = kTorque ? p.tau.data() : nullptr;
     if (threads <= 1) {  // inline, outside the OpenMP runtime (parallel.hpp says why)
       if (!Zeroed) clear(p.f.data(), tau, 0, n);
-      pairs_in<Measure>(p, box, nl, dt, 0, nl.n_pairs(), p.f.data(), tau, tally, vel);
+      pairs_in<Measure>(p, box, nl, dt, 0, nl.n_active(), p.f.data(), tau, tally, vel);
       wall_rows<Measure>(p, dt, 0, n, tally, vel);
       finish(std::size_t{0}, n);
       return;
@@ -142,7 +162,7 @@ class ContactForces {
       // Pairs in equal contiguous blocks (not rows: in a half list of randomly ordered slots the
       // first half of the rows holds three quarters of the pairs); a pair (i, j) writes to i and j,
       // so each thread sums into its own buffer and the buffers are added in thread order below.
-      const std::size_t n_pairs = nl.n_pairs();
+      const std::size_t n_pairs = nl.n_active();
       pairs_in<Measure>(p, box, nl, dt, block_begin(n_pairs, team, t), block_begin(n_pairs, team, t + 1), f,
                         my_tau, my_tally, vel);
 #pragma omp barrier
@@ -195,7 +215,7 @@ class ContactForces {
 
   template <bool Measure, class Velocity>
   void pairs_in(const Particles<D>& p, const Box<D>& box, const NeighbourList<D>& nl, double dt,
-                std::size_t k_lo, std::size_t k_hi, Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally,
+                std::size_t m_lo, std::size_t m_hi, Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally,
                 const Velocity velocity) {
     // Private copies of the box and the laws: the loop stores doubles (forces) through pointers,
     // and any double the compiler cannot prove private (a member, a referenced object) would be
@@ -203,15 +223,18 @@ class ContactForces {
     const Box<D> b = box;
     const Normal normal = normal_;
     const Tangential tangential = tangential_;
+    const std::uint32_t* const active = nl.active.data();
     const std::uint32_t* const owner = nl.owner.data();
     const std::uint32_t* const partner = nl.partner.data();
     const PairShift<D>* const shift = nl.shift.data();
     const Vec<D>* const x = p.x.data();
     const double* const radius = p.radius.data();
     PairHistory* const history = history_.data();
-    // One flat loop over the pairs [k_lo, k_hi), not a loop per row: rows hold 0-3 pairs, and
-    // the inner loop's unpredictable trip count cost a branch miss per row.
-    for (std::size_t k = k_lo; k < k_hi; ++k) {
+    // One flat loop over the active pairs [m_lo, m_hi) (neighbour_list.hpp: pruning), not a
+    // loop per row: rows hold 0-3 pairs, and the inner loop's unpredictable trip count cost a
+    // branch miss per row.
+    for (std::size_t m = m_lo; m < m_hi; ++m) {
+      const std::uint32_t k = active[m];
       PairHistory* h = kHistory ? history + k : nullptr;
       const std::uint32_t i = owner[k], j = partner[k];
       // the list keeps each pair's image current (general image() in the reference)

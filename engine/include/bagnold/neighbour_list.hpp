@@ -23,6 +23,16 @@
 // range of neighbour cells is shifted and widened from 3 to 4 columns there. Candidate cells are
 // deduplicated, so small boxes (fewer than 3 cells a side) never produce a pair twice.
 //
+// Pruned list (a dual pair list, as GROMACS's dynamic pruning, Pall et al. 2020, J. Chem. Phys.
+// 153, 134110): the contact loop visits only `active`, the listed pairs whose gap was below
+// prune_skin = skin / 20 at the last prune; a prune is a pass over the list, repeated when the
+// same bound with prune_skin in place of skin says an inactive pair could have closed its gap
+// (2 B' + gamma_dot h t' > 0.9 prune_skin, B' and t' counted since the prune). Every build ends
+// with a prune. In dense flow most listed pairs are not touching and most of the contact loop
+// was spent rejecting them (nu 0.5: ~2900 listed pairs, ~300 touching, per 1000 spheres).
+// `active` keeps list order, so the touching pairs are visited in the same order with or without
+// pruning: forces, and so trajectories, do not change at all.
+//
 // Data attached to pairs (contact history) is carried across rebuilds with `carry_over`.
 #include <algorithm>
 #include <cmath>
@@ -40,18 +50,37 @@ namespace bagnold {
 template <int D>
 class NeighbourList {
  public:
-  explicit NeighbourList(double skin = 0.0) : skin_(skin) {
+  /// prune_skin / skin. A smaller prune skin keeps fewer non-touching pairs active but prunes
+  /// more often (every ~8 steps at 0.05 in the side-by-side scenes); callgrind of nu 0.5 mu 0.5
+  /// and nu 0.3 mu 0 runs over fractions 0.03-1 has its minimum at 0.03-0.05
+  /// (reports/performance/PROFILE.md). 1 = no pruning beyond the list itself.
+  static constexpr double kPruneFraction = 0.05;
+
+  explicit NeighbourList(double skin = 0.0, double prune_fraction = kPruneFraction) : skin_(skin) {
     if (!(skin >= 0.0)) throw std::invalid_argument("neighbour skin must be >= 0");
+    set_prune_fraction(prune_fraction);
+  }
+
+  /// Takes effect at the next build (or prune).
+  void set_prune_fraction(double prune_fraction) {
+    if (!(prune_fraction > 0.0 && prune_fraction <= 1.0))
+      throw std::invalid_argument(fmt::format("prune_fraction = {}: must be in (0, 1]", prune_fraction));
+    prune_skin_ = prune_fraction * skin_;
   }
 
   double skin() const { return skin_; }
+  double prune_skin() const { return prune_skin_; }
   std::size_t n_pairs() const { return partner.size(); }
+  std::size_t n_active() const { return active.size(); }
   std::size_t n_builds() const { return n_builds_; }
+  std::size_t n_prunes() const { return n_prunes_; }
 
   std::vector<std::uint32_t> row_start;  ///< size N+1
   std::vector<std::uint32_t> partner;    ///< j of each pair, rows sorted by j
   std::vector<std::uint32_t> owner;      ///< i of each pair (the row it is in), for flat loops
   std::vector<PairShift<D>> shift;       ///< the periodic image of j each pair uses (see below)
+  std::vector<std::uint32_t> active;     ///< pairs (indices into the above) that may touch before
+                                         ///< the next prune, ascending
 
   /// Build from scratch (keeps the previous list so `carry_over` can map pair data).
   void build(const Particles<D>& p, const Box<D>& box) {
@@ -99,13 +128,39 @@ class NeighbourList {
     time_since_build_ = 0.0;
     speed_bound_ = 0.0;
     ++n_builds_;
+    prune(p, box);
+  }
+
+  /// Recompute `active` from the current positions and stored images (see the top comment).
+  void prune(const Particles<D>& p, const Box<D>& box) {
+    const Box<D> b = box;  // a private copy: the stores below cannot force reloads of its doubles
+    const double s = prune_skin_;
+    const Vec<D>* const x = p.x.data();
+    const double* const radius = p.radius.data();
+    const std::size_t n_pairs = partner.size();
+    active.resize(n_pairs);
+    std::uint32_t* const out = active.data();
+    std::size_t m = 0;
+    for (std::size_t k = 0; k < n_pairs; ++k) {
+      const std::uint32_t i = owner[k], j = partner[k];
+      const double reach = radius[i] + radius[j] + s;
+      out[m] = static_cast<std::uint32_t>(k);  // kept only if the test passes: no branch
+      m += b.image_shifted(x[i], x[j], shift[k]).r2 < reach * reach ? 1 : 0;
+    }
+    active.resize(m);
+    time_since_prune_ = 0.0;
+    prune_bound_ = 0.0;
+    ++n_prunes_;
   }
 
   /// Close one step: the largest squared flow-relative speed |v_i - u(y_i)|^2 of the step's
   /// particles, and the step length (see the rebuild rule above).
   void add_step(double max_relative_speed_squared, double dt) {
-    speed_bound_ += std::sqrt(max_relative_speed_squared) * dt;
+    const double step = std::sqrt(max_relative_speed_squared) * dt;
+    speed_bound_ += step;
+    prune_bound_ += step;
     time_since_build_ += dt;
+    time_since_prune_ += dt;
   }
 
   /// Stored images. Each listed pair keeps the image shift it had at the build, so the contact
@@ -127,8 +182,12 @@ class NeighbourList {
 
   bool needs_rebuild(const Box<D>& box) const {
     if (row_start.empty()) return true;
-    const double shear_term = std::abs(box.shear_rate()) * cutoff_ * time_since_build_;
-    return 2.0 * speed_bound_ + shear_term > 0.9 * skin_;
+    return gap_may_have_closed(box, speed_bound_, time_since_build_, skin_);
+  }
+
+  /// Call when needs_rebuild is false: some inactive pair may touch by now.
+  bool needs_prune(const Box<D>& box) const {
+    return gap_may_have_closed(box, prune_bound_, time_since_prune_, prune_skin_);
   }
 
   /// Map per-pair data from the previous list to the current one; new pairs get T{}.
@@ -150,6 +209,12 @@ class NeighbourList {
   }
 
  private:
+  /// The rebuild rule of the top comment for a gap `gap`: 2 B + gamma_dot h t > 0.9 gap.
+  bool gap_may_have_closed(const Box<D>& box, double bound, double t, double gap) const {
+    const double shear_term = std::abs(box.shear_rate()) * cutoff_ * t;
+    return 2.0 * bound + shear_term > 0.9 * gap;
+  }
+
   void bin(const Particles<D>& p, const Box<D>& box) {
     // Cells at least one cutoff wide; in a large, sparse (open) box that could mean far more
     // cells than particles, so the width is scaled up until there are at most ~2 cells per
@@ -277,6 +342,7 @@ class NeighbourList {
   }
 
   double skin_;
+  double prune_skin_ = 0.0;
   double cutoff_ = 0.0;
   std::array<int, D> n_cells_{};
   Vec<D> cell_width_ = Vec<D>::Ones();
@@ -290,7 +356,10 @@ class NeighbourList {
   std::vector<std::uint32_t> by_partner_start_, by_partner_;  ///< pairs of each particle as partner j
   double speed_bound_ = 0.0;  ///< B of the rebuild rule
   double time_since_build_ = 0.0;
+  double prune_bound_ = 0.0;  ///< B' of the prune rule
+  double time_since_prune_ = 0.0;
   std::size_t n_builds_ = 0;
+  std::size_t n_prunes_ = 0;
 };
 
 }  // namespace bagnold

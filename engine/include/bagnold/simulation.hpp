@@ -11,7 +11,8 @@
 //                   (1-4: one pass over the particles and a buffer swap, kick_drift_predict)
 //   5. box advance  the Lees-Edwards offset moves by gamma_dot L_y dt; rebuild the list if the
 //                   skin rule says so (history is carried over), else refresh the pairs' stored
-//                   images if the offset wrapped; forces f(t+dt), tau(t+dt) from
+//                   images if the offset wrapped and prune the list if its rule says so
+//                   (neighbour_list.hpp); forces f(t+dt), tau(t+dt) from
 //                   the contact loop (with a tally when measuring)
 //   6. half kick    v(t+dt) = v_half + dt/2 a(t+dt), by the contact loop's threads for their own
 //                   slots (correct_slots)
@@ -149,9 +150,15 @@ class Simulation {
     const double offset_before = box_.offset();
     box_.advance(dt_);
     if (nl_.needs_rebuild(box_)) {
-      rebuild();
-    } else if (std::abs(box_.offset() - offset_before) > 0.5 * box_.length()[0]) {
-      nl_.refresh_all_shifts(p_, box_);  // the offset wrapped by L_x: every image across y moved
+      rebuild();  // ends with a prune
+    } else {
+      if (std::abs(box_.offset() - offset_before) > 0.5 * box_.length()[0]) {
+        nl_.refresh_all_shifts(p_, box_);  // the offset wrapped by L_x: every image across y moved
+      }
+      if (nl_.needs_prune(box_)) {
+        nl_.prune(p_, box_);
+        forces_.on_prune(nl_);
+      }
     }
     const auto correct = [this](std::size_t lo, std::size_t hi) { correct_slots(lo, hi); };
     const PredictedVelocity vel = predicted_velocity();
@@ -187,6 +194,13 @@ class Simulation {
   double time() const { return time_; }
   std::int64_t steps() const { return step_; }
   const Vec<D>& gravity() const { return gravity_; }
+
+  /// The neighbour list's prune skin over its skin (NeighbourList::set_prune_fraction); the list
+  /// is rebuilt at once. Trajectories do not depend on it (tests/cpp/test_simulation.cpp).
+  void set_prune_fraction(double fraction) {
+    nl_.set_prune_fraction(fraction);
+    rebuild();
+  }
 
   /// OpenMP threads for the contact loop (results are bit-reproducible for a given count).
   void set_threads(int threads) { threads_ = std::max(1, threads); }
