@@ -172,6 +172,16 @@ def test_forced_blow_up_stops_with_the_cause_and_keeps_everything_before(bagnold
         for k in ("x", "v", "w", "f", "tau", "radius", "mass", "id", "species", "fixed"):  # checkpoint layout
             assert f[f"/last_good/particles/{k}"].shape[0] == 64, k
         assert f["/last_good"].attrs["time"] == f["/final"].attrs["time"]
+        lg_v, lg_w = f["/last_good/particles/v"][:], f["/last_good/particles/w"][:]
+    # The last good state is replayed from a snapshot taken up to 16 checks earlier (run_scene.cpp):
+    # it must be exactly the state of the same run stopped there by its run length.
+    assert good > 16 * 20  # the replay spans more than one snapshot interval here
+    r2, s2, out2 = run(bagnold_exe, tmp_path, GAS, "run.steps_per_collision=2", f"run.time={(good - 0.5) * s['dt']!r}",
+                       name="upto")
+    assert r2.returncode == 0 and s2["steps"] == good, r2.stderr
+    with h5py.File(out2, "r") as f:
+        assert np.array_equal(f["/final/x"][:], x)
+        assert np.array_equal(f["/final/v"][:], lg_v) and np.array_equal(f["/final/w"][:], lg_w)
 
 
 def test_a_stopped_frictional_run_keeps_its_contact_history(bagnold_exe, tmp_path):

@@ -144,8 +144,15 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   limits.impact_speed = laws.impact_speed;
   HealthMonitor health(limits);
   health.set_initial_energy(scan_state(sim.particles(), sim.box()).kinetic_energy);
-  // The state at the last check that passed: what a stopped run writes as its last good state.
-  Checkpoint<3> last_good = sim.checkpoint();
+  // The state at the last check that passed is what a stopped run writes as its last good state.
+  // Copying it at every check cost ~3 % of a 1000-sphere run (perf, nu 0.5, checks every 20
+  // steps); a snapshot is copied every kSnapshotChecks checks (and on checkpoint steps) instead,
+  // and a stopped run is replayed from it to the last good step: runs are bit-reproducible for a
+  // given thread count, so the replay ends in exactly that state.
+  constexpr int kSnapshotChecks = 16;
+  Checkpoint<3> snapshot = sim.checkpoint();
+  std::int64_t last_good_step = sim.steps();
+  int checks_since_snapshot = 0;
   std::optional<HealthVerdict> stop;
 
   Progress progress("bagnold run", static_cast<double>(total_steps), opt.progress, "steps");
@@ -171,7 +178,11 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
                      "sum at step {} (above run.warn_overlap = {:g}; reported once, the summary counts every check)\n",
                      p.id[tally.worst_i], p.id[tally.worst_j], tally.overlap_max_ratio, sim.steps(), sc.warn_overlap);
         }
-        last_good = sim.checkpoint();
+        last_good_step = sim.steps();
+        if (save || ++checks_since_snapshot == kSnapshotChecks) {
+          snapshot = sim.checkpoint();
+          checks_since_snapshot = 0;
+        }
         if (sample) {
           samples.push_back(ShearSample::measure(sim.particles(), sim.box(), tally, sim.time(), scales));
           if (series) series->append(samples.back().values);
@@ -180,7 +191,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
         sim.step();
       }
       if (s % 1024 == 0) progress.update(static_cast<double>(s));
-      if (save) write_run_checkpoint(opt.checkpoint, {last_good, samples, sc.resolved_toml});
+      if (save) write_run_checkpoint(opt.checkpoint, {snapshot, samples, sc.resolved_toml});
     }
   } catch (const SimulationFailure& e) {
     result.ok = false;
@@ -193,6 +204,13 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   }
   progress.finish();
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  Checkpoint<3> last_good;
+  if (stop) {
+    Sim replay(RestoreTag{}, snapshot, st.box, normal, tangential, dt, sc.skin * d, st.gravity, st.walls);
+    replay.set_threads(opt.threads);
+    while (replay.steps() < last_good_step) replay.step();
+    last_good = replay.checkpoint();
+  }
   const std::int64_t steps_done = sim.steps();
 
   nlohmann::json& js = result.summary;
