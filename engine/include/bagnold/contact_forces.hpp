@@ -92,26 +92,26 @@ class ContactForces {
   const Tangential& tangential_law() const { return tangential_; }
 
   /// Call after every neighbour-list build, so history follows its pair.
+  // The loop visits only the active pairs (neighbour_list.hpp), so the history of every inactive
+  // pair is kept at its reset value: a pair touching at the last step cannot be a prune skin
+  // apart now, so this normally finds them reset already; it keeps "not visited => not
+  // touching" exact whatever the step size.
   void on_rebuild(const NeighbourList<D>& nl) {
     if constexpr (kHistory) {
       nl.carry_over(history_);
-      on_prune(nl);
+      reset_except(nl.active, history_.size());
     }
   }
 
-  /// Call after every prune: the loop no longer visits the inactive pairs, so their history is
-  /// reset here (a pair touching at the last step cannot be a prune skin apart now, so this
-  /// normally finds them reset already; it keeps "not visited => not touching" exact).
+  /// Call after every prune: only pairs active before it can hold a history (merge of two
+  /// ascending index lists, ~half the list, against all pairs after a build).
   void on_prune(const NeighbourList<D>& nl) {
     if constexpr (kHistory) {
       const std::uint32_t* next = nl.active.data();
       const std::uint32_t* const end = next + nl.active.size();
-      for (std::size_t k = 0; k < history_.size(); ++k) {
-        if (next != end && *next == k) {
-          ++next;
-        } else {
-          history_[k] = PairHistory{};
-        }
+      for (const std::uint32_t k : nl.previous_active) {
+        while (next != end && *next < k) ++next;
+        if (next == end || *next != k) history_[k] = PairHistory{};
       }
     }
   }
@@ -206,6 +206,18 @@ class ContactForces {
   }
 
  private:
+  // history of every pair [0, n) not in `keep` (ascending) back to its reset value
+  void reset_except(const std::vector<std::uint32_t>& keep, std::size_t n) {
+    auto next = keep.begin();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (next != keep.end() && *next == k) {
+        ++next;
+      } else {
+        history_[k] = PairHistory{};
+      }
+    }
+  }
+
   void clear(Vec<D>* f, AngVec<D>* tau, std::size_t lo, std::size_t hi) const {
     for (std::size_t i = lo; i < hi; ++i) f[i].setZero();
     if constexpr (kTorque) {

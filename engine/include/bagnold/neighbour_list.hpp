@@ -23,8 +23,9 @@
 // range of neighbour cells is shifted and widened from 3 to 4 columns there. Candidate cells are
 // deduplicated, so small boxes (fewer than 3 cells a side) never produce a pair twice.
 //
-// Pruned list (a dual pair list, as GROMACS's dynamic pruning, Pall et al. 2020, J. Chem. Phys.
-// 153, 134110): the contact loop visits only `active`, the listed pairs whose gap was below
+// Pruned list (a dual pair list, as GROMACS's dynamic pruning: an outer list of radius rlistOuter
+// pruned every nstlistPrune steps to rlistInner, Pall et al. 2020, J. Chem. Phys. 153, 134110;
+// manual.gromacs.org, nbnxm PairlistParams): the contact loop visits only `active`, the listed pairs whose gap was below
 // prune_skin = skin / 20 at the last prune; a prune is a pass over the list, repeated when the
 // same bound with prune_skin in place of skin says an inactive pair could have closed its gap
 // (2 B' + gamma_dot h t' > 0.9 prune_skin, B' and t' counted since the prune). Every build ends
@@ -81,6 +82,8 @@ class NeighbourList {
   std::vector<PairShift<D>> shift;       ///< the periodic image of j each pair uses (see below)
   std::vector<std::uint32_t> active;     ///< pairs (indices into the above) that may touch before
                                          ///< the next prune, ascending
+  std::vector<std::uint32_t> previous_active;  ///< `active` before the last prune (after a build:
+                                               ///< indices of the previous list)
 
   /// Build from scratch (keeps the previous list so `carry_over` can map pair data).
   void build(const Particles<D>& p, const Box<D>& box) {
@@ -138,6 +141,7 @@ class NeighbourList {
     const Vec<D>* const x = p.x.data();
     const double* const radius = p.radius.data();
     const std::size_t n_pairs = partner.size();
+    previous_active.swap(active);
     active.resize(n_pairs);
     std::uint32_t* const out = active.data();
     std::size_t m = 0;
