@@ -66,13 +66,20 @@ TEST_P(FastVersusAllPairs, SameForcesOnRandomDenseConfiguration) {
       EXPECT_LT(nl.partner[k], nl.partner[k + 1]);
     }
   }
+  // Each pair's image comes from its stencil entry: it must be the nearest image.
+  int wrong_images = 0;
+  for (std::size_t k = 0; k < nl.n_pairs(); ++k) {
+    const PairShift<3> want = box.nearest_shift(p.x[nl.owner[k]], p.x[nl.partner[k]]);
+    for (int d = 0; d < 3; ++d) wrong_images += want.n[d] != nl.shift[k].n[d];
+  }
+  EXPECT_EQ(wrong_images, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Offsets, FastVersusAllPairs,
     ::testing::Values(Case{0.0, false, Vec3(7, 7, 7)}, Case{0.5, false, Vec3(7, 7, 7)},
                       Case{0.999999, false, Vec3(7, 7, 7)}, Case{0.3141, true, Vec3(7, 7, 7)},
-                      // few cells per side: stencils wrap onto themselves and must deduplicate
+                      // few cells per side: a stencil sees one cell through several images
                       Case{0.37, false, Vec3(2.7, 2.8, 2.9)}, Case{0.5, true, Vec3(9, 3.35, 4.1)}));
 
 TEST(NeighbourList, RefusesBoxSmallerThanTwiceTheCutoff) {

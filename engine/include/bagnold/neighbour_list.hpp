@@ -20,8 +20,13 @@
 // forces and results do not depend on when the list is rebuilt).
 //
 // Cells across a Lees-Edwards face: the image row is displaced by the current offset, so the x
-// range of neighbour cells is shifted and widened from 3 to 4 columns there. Candidate cells are
-// deduplicated, so small boxes (fewer than 3 cells a side) never produce a pair twice.
+// range of neighbour cells is shifted and widened from 3 to 4 columns there. Each stencil entry is
+// a cell together with the periodic image it is seen through (a PairShift), so a candidate pair
+// needs no nearest-image search (the rounding in Box::nearest_shift was the build's top cost,
+// perf), and a listed pair takes its entry's image: the nearest one, since the pair is closer
+// than the cutoff, less than half a box side. In a small box (fewer than 3 cells a side) one cell
+// appears in several entries, each with its own image, and at most one of them is within reach:
+// no pair is listed twice.
 //
 // Pruned list (a dual pair list, as GROMACS's dynamic pruning: an outer list of radius rlistOuter
 // pruned every nstlistPrune steps to rlistInner, Pall et al. 2020, J. Chem. Phys. 153, 134110;
@@ -102,32 +107,61 @@ class NeighbourList {
     bin(p, box);
     build_stencils(box);
 
-    // Rows in slot order, straight into the compressed arrays (no per-row vectors to allocate).
+    // Rows in slot order. Each row is gathered in a small scratch buffer without branches (every
+    // candidate is written, and kept by advancing the end only if it is a pair: the tests j > i
+    // and "within reach" were half of all mispredicted branches of a run, callgrind
+    // --branch-sim), sorted there, then appended to the compressed arrays.
+    std::size_t most_candidates = 0;
+    for (int cell = 0; cell < n_cells_total_; ++cell) {
+      std::size_t cand = 0;
+      for (int e = 0; e < stencil_count_[cell]; ++e) {
+        const int cc = stencil_cells_[kMaxStencil * cell + e];
+        cand += cell_start_[cc + 1] - cell_start_[cc];
+      }
+      most_candidates = std::max(most_candidates, cand);
+    }
+    if (row_partner_.size() < most_candidates) {
+      row_partner_.resize(most_candidates);
+      row_shift_.resize(most_candidates);
+    }
     row_start.assign(n + 1, 0);
     partner.clear();
+    shift.clear();
     partner.reserve(prev_partner_.size() + prev_partner_.size() / 8 + 16);
+    shift.reserve(partner.capacity());
+    const Box<D> b = box;  // private copy (see prune)
+    const Vec<D>* const x = p.x.data();
+    const double* const radius = p.radius.data();
+    const std::uint8_t* const fixed = p.fixed.data();
+    std::uint32_t* const row_j = row_partner_.data();
+    PairShift<D>* const row_s = row_shift_.data();
     for (std::size_t i = 0; i < n; ++i) {
       const int cell = cell_of_[i];
-      const Vec<D> xi = p.x[i];
-      const double ri = p.radius[i] + skin_;
-      const bool fixed_i = p.fixed[i];
-      for (std::uint32_t s = stencil_start_[cell]; s < stencil_start_[cell + 1]; ++s) {
-        const int cc = stencil_cells_[s];
-        for (std::uint32_t b = cell_start_[cc]; b < cell_start_[cc + 1]; ++b) {
-          const std::uint32_t j = cell_particles_[b];
-          if (j <= i || (fixed_i && p.fixed[j])) continue;
-          const double reach = ri + p.radius[j];
-          if (box.image_inside(xi, p.x[j]).r2 < reach * reach) partner.push_back(j);
+      const Vec<D> xi = x[i];
+      const double ri = radius[i] + skin_;
+      const std::uint8_t fixed_i = fixed[i];
+      std::size_t m = 0;
+      for (int e = 0; e < stencil_count_[cell]; ++e) {
+        const int cc = stencil_cells_[kMaxStencil * cell + e];
+        const PairShift<D> image = stencil_shifts_[kMaxStencil * cell + e];
+        for (std::uint32_t c = cell_start_[cc]; c < cell_start_[cc + 1]; ++c) {
+          const std::uint32_t j = cell_particles_[c];
+          const double reach = ri + radius[j];
+          const bool keep = (j > i) & !(fixed_i & fixed[j]) & (b.image_shifted(xi, x[j], image).r2 < reach * reach);
+          row_j[m] = j;
+          row_s[m] = image;
+          m += keep ? 1 : 0;
         }
       }
-      std::sort(partner.begin() + row_start[i], partner.end());
+      sort_row(row_j, row_s, m);
+      partner.insert(partner.end(), row_j, row_j + m);
+      shift.insert(shift.end(), row_s, row_s + m);
       row_start[i + 1] = static_cast<std::uint32_t>(partner.size());
     }
     owner.resize(partner.size());
     for (std::size_t i = 0; i < n; ++i)
       std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
     index_by_partner(n);
-    refresh_all_shifts(p, box);
     time_since_build_ = 0.0;
     speed_bound_ = 0.0;
     ++n_builds_;
@@ -237,9 +271,6 @@ class NeighbourList {
       cell_width_[d] = box.length()[d] / n_cells_[d];
       n_cells_total_ *= n_cells_[d];
     }
-    // A stencil covers 3 cells a side (4 in x across a Lees-Edwards face); only a grid with fewer
-    // cells than that in some dimension can list a cell twice.
-    needs_dedupe_ = n_cells_[0] < 4 || n_cells_[1] < 3 || (D == 3 && n_cells_[D - 1] < 3);
     const std::size_t n = p.size();
     cell_of_.resize(n);
     cell_start_.assign(n_cells_total_ + 1, 0);
@@ -259,19 +290,44 @@ class NeighbourList {
     for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
   }
 
-  /// The candidate cells of every cell, as compressed rows (stencil_start_, stencil_cells_).
-  /// Only rows next to a Lees-Edwards face differ from the plain 27-cell stencil, and they change
-  /// with the offset, so all are recomputed per build (a few entries per cell).
+  /// Sort a row of m partners (and their shifts with them) by partner: insertion sort, rows
+  /// hold a few pairs.
+  static void sort_row(std::uint32_t* j_of, PairShift<D>* shift_of, std::size_t m) {
+    for (std::size_t a = 1; a < m; ++a) {
+      const std::uint32_t j = j_of[a];
+      const PairShift<D> sh = shift_of[a];
+      std::size_t k = a;
+      for (; k > 0 && j_of[k - 1] > j; --k) {
+        j_of[k] = j_of[k - 1];
+        shift_of[k] = shift_of[k - 1];
+      }
+      j_of[k] = j;
+      shift_of[k] = sh;
+    }
+  }
+
+  /// The candidate cells of every cell with their images, kMaxStencil slots per cell
+  /// (stencil_cells_, stencil_shifts_, stencil_count_). Only the rows next to a y face depend on
+  /// the Lees-Edwards offset: they are recomputed at every build, the others only when the grid
+  /// changes (the whole stencil was 1.4 % of a run's instructions and 9 % of its mispredicted
+  /// branches when it was recomputed every build).
   void build_stencils(const Box<D>& box) {
-    stencil_start_.assign(n_cells_total_ + 1, 0);
-    stencil_cells_.clear();
-    std::vector<int> candidates;
+    std::array<bool, D> periodic{};
+    for (int d = 0; d < D; ++d) periodic[d] = box.periodic(d);
+    const bool same_grid = stencil_grid_ == n_cells_ && stencil_periodic_ == periodic &&
+                           stencil_cells_.size() == static_cast<std::size_t>(kMaxStencil) * n_cells_total_;
+    if (!same_grid) {
+      stencil_cells_.assign(static_cast<std::size_t>(kMaxStencil) * n_cells_total_, 0);
+      stencil_shifts_.assign(stencil_cells_.size(), PairShift<D>{});
+      stencil_count_.assign(n_cells_total_, 0);
+      stencil_grid_ = n_cells_;
+      stencil_periodic_ = periodic;
+    }
     std::array<int, D> c{};
     for (int cell = 0; cell < n_cells_total_; ++cell) {
       unflatten(cell, c);
-      stencil(c, box, candidates);
-      stencil_cells_.insert(stencil_cells_.end(), candidates.begin(), candidates.end());
-      stencil_start_[cell + 1] = static_cast<std::uint32_t>(stencil_cells_.size());
+      if (same_grid && c[1] != 0 && c[1] != n_cells_[1] - 1) continue;
+      stencil(cell, c, box);
     }
   }
 
@@ -288,17 +344,32 @@ class NeighbourList {
     return flat;
   }
 
-  /// Cells that may hold a partner of a particle in cell c (deduplicated).
-  void stencil(const std::array<int, D>& c, const Box<D>& box, std::vector<int>& out) const {
-    out.clear();
+  /// The cells that may hold a partner of a particle in cell c (flat index `cell`), each with
+  /// the image it is seen through, into that cell's stencil slots: j's image is x_j + n_x L_x + n_y (offset, L_y) + n_z L_z (box.hpp,
+  /// PairShift), n_y = +1 for the row above the top face, n_x and n_z the whole periods the
+  /// unwrapped cell index lies beyond the grid.
+  void stencil(int cell, const std::array<int, D>& c, const Box<D>& box) {
+    int count = 0;
+    const auto add = [&](const std::array<int, D>& nb, const PairShift<D>& image) {
+      stencil_cells_[kMaxStencil * cell + count] = flatten(nb);
+      stencil_shifts_[kMaxStencil * cell + count] = image;
+      ++count;
+    };
+    const auto wrap = [](int unwrapped, int n_cells, int& wrapped) {
+      wrapped = ((unwrapped % n_cells) + n_cells) % n_cells;
+      return static_cast<double>((unwrapped - wrapped) / n_cells);
+    };
     std::array<int, D> nb{};
+    PairShift<D> image;
     for (int dy = -1; dy <= 1; ++dy) {
       int cy = c[1] + dy;
       double shift_cells = 0.0;  // x displacement of the image row, in cell widths
+      image.n[1] = 0.0;
       if (cy < 0 || cy >= n_cells_[1]) {
         if (!box.periodic(1)) continue;
         const int up = cy >= n_cells_[1] ? 1 : -1;
         cy -= up * n_cells_[1];
+        image.n[1] = static_cast<double>(up);
         shift_cells = up * box.offset() / cell_width_[0];
       }
       int x_lo = c[0] - 1, x_hi = c[0] + 1;
@@ -307,32 +378,31 @@ class NeighbourList {
         x_hi = static_cast<int>(std::ceil(c[0] + 2 - shift_cells)) - 1;
       }
       for (int cx = x_lo; cx <= x_hi; ++cx) {
+        image.n[0] = 0.0;
         int wx = cx;
         if (wx < 0 || wx >= n_cells_[0]) {
           if (!box.periodic(0)) continue;
-          wx = ((wx % n_cells_[0]) + n_cells_[0]) % n_cells_[0];
+          image.n[0] = wrap(cx, n_cells_[0], wx);
         }
         nb[0] = wx;
         nb[1] = cy;
         if constexpr (D == 3) {
           for (int dz = -1; dz <= 1; ++dz) {
             int cz = c[2] + dz;
+            image.n[2] = 0.0;
             if (cz < 0 || cz >= n_cells_[2]) {
               if (!box.periodic(2)) continue;
-              cz = (cz + n_cells_[2]) % n_cells_[2];
+              image.n[2] = wrap(cz, n_cells_[2], cz);
             }
             nb[2] = cz;
-            out.push_back(flatten(nb));
+            add(nb, image);
           }
         } else {
-          out.push_back(flatten(nb));
+          add(nb, image);
         }
       }
     }
-    if (needs_dedupe_) {
-      std::sort(out.begin(), out.end());
-      out.erase(std::unique(out.begin(), out.end()), out.end());
-    }
+    stencil_count_[cell] = static_cast<std::uint8_t>(count);
   }
 
   // The pairs in which each particle is the partner j, as compressed rows (a counting sort).
@@ -351,11 +421,17 @@ class NeighbourList {
   std::array<int, D> n_cells_{};
   Vec<D> cell_width_ = Vec<D>::Ones();
   int n_cells_total_ = 0;
-  bool needs_dedupe_ = true;
   std::vector<std::uint32_t> cell_start_, cell_particles_;
   std::vector<int> cell_of_;                 ///< cell of each particle slot
-  std::vector<std::uint32_t> stencil_start_;  ///< per cell, into stencil_cells_
-  std::vector<int> stencil_cells_;
+  // at most 3 rows (y) x 4 columns (x, across a Lees-Edwards face) x 3 layers (z) per stencil
+  static constexpr int kMaxStencil = D == 3 ? 36 : 12;
+  std::vector<int> stencil_cells_;            ///< kMaxStencil slots per cell
+  std::vector<PairShift<D>> stencil_shifts_;  ///< the image each stencil entry is seen through
+  std::vector<std::uint8_t> stencil_count_;   ///< used slots per cell
+  std::array<int, D> stencil_grid_{};         ///< the grid the stencils were made for
+  std::array<bool, D> stencil_periodic_{};
+  std::vector<std::uint32_t> row_partner_;    ///< scratch: one row's candidates (build)
+  std::vector<PairShift<D>> row_shift_;
   std::vector<std::uint32_t> prev_row_start_, prev_partner_;
   std::vector<std::uint32_t> by_partner_start_, by_partner_;  ///< pairs of each particle as partner j
   double speed_bound_ = 0.0;  ///< B of the rebuild rule
