@@ -328,25 +328,23 @@ class Simulation {
   static double drift_slots(const DriftPass pass, std::size_t lo, std::size_t hi, std::uint32_t* to_wrap,
                             std::size_t& n_wrap) {
     const double h = pass.h, dt = pass.dt;
-    double max_c2 = 0.0;
-    std::size_t wrapped = 0;
+    // Two loops: the kick and drift, then the box test and the skin rule's speed. In one loop
+    // each particle's chain f -> v -> x -> u(y) -> |c|^2 -> max was ~50 cycles long, and only ~3
+    // particles fit in the out-of-order window: the pass was latency-bound (perf: a third of
+    // its samples on the max).
     for (std::size_t i = lo; i < hi; ++i) {
       double* __restrict x = pass.x + D * i;
       double* __restrict v = pass.v + D * i;
       const double* __restrict f = pass.f + D * i;
       const bool free = !pass.fixed[i];
       const double inv_m = pass.inv_mass[i];
-      double vh[D];
-      bool inside = true;
       for (int k = 0; k < D; ++k) {
         const double a = free ? f[k] * inv_m + pass.g[k] : 0.0;
         const double v_now = CompleteKick ? v[k] + h * a : v[k];
-        vh[k] = v_now + h * a;
-        v[k] = vh[k];
-        x[k] += vh[k] * dt;
-        inside &= (x[k] >= pass.lo[k]) & (x[k] < pass.hi[k]);  // & not &&: no branches
+        const double vh = v_now + h * a;
+        v[k] = vh;
+        x[k] += vh * dt;
       }
-      if (!inside) [[unlikely]] to_wrap[wrapped++] = static_cast<std::uint32_t>(i);
       if constexpr (kRotation) {
         constexpr int A = kAngDim<D>;
         double* __restrict w = pass.w + A * i;
@@ -357,10 +355,19 @@ class Simulation {
           w[k] += c * tau[k];
         }
       }
+    }
+    double max_c2 = 0.0;
+    std::size_t wrapped = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double* __restrict x = pass.x + D * i;
+      const double* __restrict v = pass.v + D * i;
+      bool inside = true;
+      for (int k = 0; k < D; ++k) inside &= (x[k] >= pass.lo[k]) & (x[k] < pass.hi[k]);  // &: no branches
+      if (!inside) [[unlikely]] to_wrap[wrapped++] = static_cast<std::uint32_t>(i);
       const double u_x = pass.gamma_dot * (x[1] - pass.y_centre);
       double c2 = 0.0;  // |v_half - u|^2, for the list's skin rule
       for (int k = 0; k < D; ++k) {
-        const double c = k == 0 ? vh[k] - u_x : vh[k];
+        const double c = k == 0 ? v[k] - u_x : v[k];
         c2 += c * c;
       }
       max_c2 = std::max(max_c2, c2);
