@@ -8,7 +8,7 @@
 //   3. neighbours   the step's largest flow-relative speed, for the skin rule
 //   4. predict      f(t), tau(t) kept for v* = v_half + dt/2 a(t), the velocity the contact
 //                   loop sees (computed there, per touching pair); f, tau cleared
-//                   (1-4: one pass over the particles and a buffer swap, kick_drift_predict)
+//                   (1-4: kick_drift_predict, two loops over the particles and a buffer swap)
 //   5. box advance  the Lees-Edwards offset moves by gamma_dot L_y dt; rebuild the list if the
 //                   skin rule says so (history is carried over), else refresh the pairs' stored
 //                   images if the offset wrapped and prune the list if its rule says so
@@ -224,13 +224,14 @@ class Simulation {
   int threads() const { return threads_; }
 
  private:
-  // Steps 1-4 of the header in one pass over the particles (five passes before: 25 % of a
-  // 1000-sphere run's instructions):
-  //   v_half = v + dt/2 a(t),  x += v_half dt (wrapped only if it left the box),
-  //   max |v_half - u(y)| for the skin rule;  p.v holds v_half until the correction.
+  // Steps 1-4 of the header in two loops over the particles (five passes before: 25 % of a
+  // 1000-sphere run's instructions; drift_slots says why two):
+  //   v_half = v + dt/2 a(t) (completing the last step's kick first if CompleteKick),
+  //   x += v_half dt (wrapped only if it left the box), max |v_half - u(y)| for the skin rule;
+  //   p.v holds v_half until the correction.
   // The contact loop sees the predicted end-of-step velocity v* = v_half + dt/2 a(t) rather than
   // the half-step velocity (PredictedVelocity computes it from f(t), kept in f_old_, only for the
-  // touching pairs that need it); `correct` then gives exactly the velocity-Verlet
+  // touching pairs that need it); the deferred correction then gives exactly the velocity-Verlet
   // v(t+dt) = v_half + dt/2 a(t+dt). For position-only forces the trajectory is that of plain
   // velocity Verlet; for dashpots the dt error of the dissipated impulse drops (measured in
   // tests/cpp/test_simulation.cpp). Runs before the box advances: a particle crossing a
