@@ -68,13 +68,15 @@ def velocity_fluctuation(nu: float) -> float:
 
 def scene(nu: float, n: int, k_star: float, spc: float, strain: float, transient: float, every: int = 20,
           tangential: str = "none", friction: float = 0.0, seed: int | None = None,
-          max_overlap: float | None = None) -> dict:
+          max_overlap: float | None = None, order: str | None = None) -> dict:
     """The Fig 2 base scene with the given settings (a dict; tomlemit writes it)."""
     doc = copy.deepcopy(fig2_experiment()["base"])
     doc["scene"]["name"] = f"bench nu={nu:g} N={n} k*={k_star:g} dt=t_c/{spc:g}"
     if seed is not None:
         doc["scene"]["seed"] = seed
     doc["particles"].update(count=int(n), solids_fraction=float(nu), velocity_fluctuation=velocity_fluctuation(nu))
+    if order is not None:
+        doc["particles"]["order"] = order
     doc["contact"].update(k_star=float(k_star), tangential=tangential)
     if tangential != "none":
         doc["contact"]["friction"] = float(friction)

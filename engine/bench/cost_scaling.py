@@ -7,7 +7,9 @@ first neighbour list) is recorded separately: it grows faster than N (~30 s at N
 NeighbourList::build in the packing, perf), and a --restart from a checkpoint costs the same.
 The configurations are interleaved (rep -> config -> threads) and repeated; medians and the
 median of the per-repetition 2/1 thread ratio are quoted. 2-thread runs use
-OMP_WAIT_POLICY=PASSIVE (run_bench.py says why).
+OMP_WAIT_POLICY=PASSIVE (run_bench.py says why). All runs (1 and 2 threads) start in
+particles.order = "layers" (slots by y layer; initial_state.cpp says why it matters for threads
+and not otherwise), so the 2/1 ratio compares like with like.
 
 Memory: the engine's max RSS from GNU time (bench_common.run_scene), 1-thread runs. Per particle =
 (RSS(N) - RSS(N_min)) / (N - N_min), the smallest system being the baseline (executable,
@@ -47,7 +49,7 @@ def run(work: Path, quick: bool, log=print) -> list[dict]:
         probe = bc.scene(nu, n, p["k_star"], p["spc"], 1.0, 0.0, p["every"])
         timed = max(100, int(p["particle_steps"] / n))
         strain = timed * bc.dt_of(probe)
-        doc = bc.scene(nu, n, p["k_star"], p["spc"], strain, 0.2 * strain, p["every"])
+        doc = bc.scene(nu, n, p["k_star"], p["spc"], strain, 0.2 * strain, p["every"], order="layers")
         s = bc.run_scene(work / f"cost_n{n}_nu{nu:g}_t{t}_r{rep}", doc, threads=t)
         rows.append({"n": n, "nu": nu, "threads": t, "rep": rep, "steps": s["steps"], "wall_s": s["wall_s"],
                      "proc_wall_s": s["proc_wall_s"], "particle_steps_per_s": s["particle_steps_per_s"],

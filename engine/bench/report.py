@@ -206,7 +206,7 @@ def analyse(args, res: dict, failures: dict, load_start, budget) -> dict:
         s["cost_scaling"] = cs
         s["threads_2_over_1"] = {str(n): cost_scaling.threads_ratio_at(cs, n, p["n_nu"]) for n in (1000, 10000)}
         s["threads_2_over_1_note"] = (f"median of per-repetition ratios of particle-steps/s, nu = {p['n_nu']:g}, "
-                                      "OMP_WAIT_POLICY=PASSIVE for 2 threads; null = N not in this mode's scan")
+                                      "particles.order = layers, OMP_WAIT_POLICY=PASSIVE for 2 threads; null = N not in this mode's scan")
         s["memory_bytes_per_particle"] = cs["memory"]["fit_bytes_per_particle"]
     if "kernel_variants" in res:
         kv = res["kernel_variants"]

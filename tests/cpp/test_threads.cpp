@@ -2,6 +2,7 @@
 // bit-reproducible.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "bagnold/contact/linear.hpp"
@@ -15,13 +16,16 @@ namespace {
 
 using Sim = Simulation<3, LinearSpringDashpot, TangentialSpring>;
 
-Sim make(int threads) {
+// layered: slots sorted by y (as particles.order = "layers"), so each thread's pairs write only
+// part of the slot range (ContactForces clears and adds only that part of its buffer)
+Sim make(int threads, bool layered = false) {
   const int n = 400;
   const double L = std::cbrt(n * M_PI / 6.0 / 0.5);
   Box<3> box(Vec3::Zero(), Vec3(L, L, L), {true, true, true});
   box.set_shear_rate(1.0);
   const std::vector<double> radii(n, 0.5);
-  const auto x = random_packing(radii, box, 3);
+  auto x = random_packing(radii, box, 3);
+  if (layered) std::sort(x.begin(), x.end(), [](const Vec3& a, const Vec3& b) { return a[1] < b[1]; });
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 0.5);
   Particles<3> p;
@@ -32,18 +36,25 @@ Sim make(int threads) {
 }
 
 TEST(Threads, TwoThreadsAgreeWithOneToRoundingOverShortRuns) {
-  Sim one = make(1), two = make(2);
-  for (int s = 0; s < 200; ++s) {
-    one.step();
-    two.step();
+  for (const bool layered : {false, true}) {
+    Sim one = make(1, layered), two = make(2, layered), three = make(3, layered);
+    for (int s = 0; s < 200; ++s) {
+      one.step();
+      two.step();
+      three.step();
+    }
+    double worst = 0.0, worst_w = 0.0;
+    for (std::size_t i = 0; i < one.particles().size(); ++i) {
+      for (const Sim* other : {&two, &three}) {
+        worst = std::max(worst, (one.particles().v[i] - other->particles().v[i]).norm());
+        worst_w = std::max(worst_w, (one.particles().w[i] - other->particles().w[i]).norm());
+      }
+    }
+    // Only the order of summing a particle's contact forces differs: differences stay at rounding
+    // level over 200 steps (chaos amplifies them later, which is why runs agree only statistically).
+    EXPECT_LT(worst, 1e-9) << (layered ? "layered" : "random") << " slot order";
+    EXPECT_LT(worst_w, 1e-9) << (layered ? "layered" : "random") << " slot order";
   }
-  double worst = 0.0;
-  for (std::size_t i = 0; i < one.particles().size(); ++i) {
-    worst = std::max(worst, (one.particles().v[i] - two.particles().v[i]).norm());
-  }
-  // Only the order of summing a particle's contact forces differs: differences stay at rounding
-  // level over 200 steps (chaos amplifies them later, which is why runs agree only statistically).
-  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(Threads, SameThreadCountIsBitReproducible) {

@@ -102,3 +102,28 @@ def test_elastic_spheres_heat_without_bound_inelastic_reach_a_steady_state(bagno
     q1, q8 = quarters(out1), quarters(out8)
     assert q1[3] > 1.5 * q1[1] and q1[2] > q1[1] and q1[3] > q1[2], q1
     assert abs(q8[3] / q8[2] - 1) < 0.15, q8  # 15 %: fluctuation of a quarter of 8 strains, 125 spheres
+
+
+def test_layer_order_puts_the_same_packing_in_y_layers(bagnold_exe, tmp_path):
+    """particles.order = "layers" (initial_state.cpp): the packer's positions, renumbered so that
+    slots (and ids) run through y layers one diameter thick, then z layers, then x."""
+    finals = {}
+    for order in ("packing", "layers"):
+        scene = tmp_path / f"{order}.toml"
+        text = BASE.format(seed=3, n=216, nu=0.3, e=0.8, strain=1e-4, transient=0.0)
+        scene.write_text(text.replace("solids_fraction = 0.3", f"solids_fraction = 0.3\norder = \"{order}\""))
+        out = tmp_path / f"{order}.h5"
+        r = subprocess.run([bagnold_exe, "run", scene, "--out", out, "--quiet"], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        with h5py.File(out, "r") as f:
+            finals[order] = f["/final/x"][:]
+    x_pack, x_layer = finals["packing"], finals["layers"]
+    # the same set of positions (after 1e-4 strain: displacements below 1e-3 d)
+    key = lambda x: x[np.lexsort((x[:, 0], x[:, 2], x[:, 1]))]
+    assert np.allclose(key(x_pack), key(x_layer), atol=1e-3)
+    # in slot order the y layer does not decrease in layer order (but for a particle that has
+    # just crossed a layer boundary, at most ~1e-3 d from it), and often does in packing order
+    lo = -0.5 * (216 * np.pi / 6 / 0.3) ** (1 / 3)
+    steps = lambda x: np.diff(np.floor((x[:, 1] - lo) / 1.0))
+    assert np.count_nonzero(steps(x_layer) < 0) <= 2
+    assert np.count_nonzero(steps(x_pack) < 0) > 20

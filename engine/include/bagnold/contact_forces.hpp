@@ -16,6 +16,8 @@
 // contact that opens forgets its past (a re-contact starts fresh).
 #include <omp.h>
 
+#include <algorithm>
+
 #include <type_traits>
 #include <vector>
 
@@ -150,27 +152,39 @@ class ContactForces {
     }
     ensure_buffers(n, threads);
     std::vector<ContactTally<D>> tallies(Measure ? threads : 0);
+    touch_lo_.assign(static_cast<std::size_t>(threads), n);
 #pragma omp parallel num_threads(threads)
     {
       const int team = omp_get_num_threads(), t = omp_get_thread_num();
-      Vec<D>* f = t == 0 ? p.f.data() : force_buf_[t].data();
-      AngVec<D>* my_tau = nullptr;
-      if constexpr (kTorque) my_tau = t == 0 ? p.tau.data() : torque_buf_[t].data();
-      if (t > 0 || !Zeroed) clear(f, my_tau, 0, n);
-      ContactTally<D>* my_tally = Measure ? &tallies[t] : nullptr;
-#pragma omp barrier
       // Pairs in equal contiguous blocks (not rows: in a half list of randomly ordered slots the
       // first half of the rows holds three quarters of the pairs); a pair (i, j) writes to i and j,
       // so each thread sums into its own buffer and the buffers are added in thread order below.
       const std::size_t n_pairs = nl.n_active();
-      pairs_in<Measure>(p, box, nl, dt, block_begin(n_pairs, team, t), block_begin(n_pairs, team, t + 1), f,
-                        my_tau, my_tally, vel);
+      const std::size_t m_lo = block_begin(n_pairs, team, t), m_hi = block_begin(n_pairs, team, t + 1);
+      // Rows are ascending and partners lie above their owner, so a thread writes no slot below
+      // the owner of its first pair: only [touch_lo, n) of its buffer is cleared and added (in
+      // slot order, particles.order = "layers", that is the upper part of the box only).
+      const std::size_t touch_lo = m_lo < m_hi ? nl.owner[nl.active[m_lo]] : n;
+      touch_lo_[t] = touch_lo;
+      Vec<D>* f = t == 0 ? p.f.data() : force_buf_[t].data();
+      AngVec<D>* my_tau = nullptr;
+      if constexpr (kTorque) my_tau = t == 0 ? p.tau.data() : torque_buf_[t].data();
+      if (t > 0) {
+        clear(f, my_tau, touch_lo, n);
+      } else if (!Zeroed) {
+        clear(f, my_tau, 0, n);
+      }
+      ContactTally<D>* my_tally = Measure ? &tallies[t] : nullptr;
+#pragma omp barrier
+      pairs_in<Measure>(p, box, nl, dt, m_lo, m_hi, f, my_tau, my_tally, vel);
 #pragma omp barrier
       const std::size_t lo = block_begin(n, team, t), hi = block_begin(n, team, t + 1);
-      for (std::size_t i = lo; i < hi; ++i) {
-        for (int s = 1; s < team; ++s) {
-          p.f[i] += force_buf_[s][i];
-          if constexpr (kTorque) p.tau[i] += torque_buf_[s][i];
+      for (int s = 1; s < team; ++s) {  // buffer by buffer: each slot still adds them in thread order
+        const Vec<D>* const fs = force_buf_[s].data();
+        for (std::size_t i = std::max(lo, touch_lo_[s]); i < hi; ++i) p.f[i] += fs[i];
+        if constexpr (kTorque) {
+          const AngVec<D>* const ts = torque_buf_[s].data();
+          for (std::size_t i = std::max(lo, touch_lo_[s]); i < hi; ++i) p.tau[i] += ts[i];
         }
       }
       // each particle's wall contacts touch only that particle: no buffers needed
@@ -376,6 +390,7 @@ class ContactForces {
   std::vector<PairHistory> history_;
   std::vector<PairHistory> wall_history_;
   std::vector<PlaneWall<D>> walls_;
+  std::vector<std::size_t> touch_lo_;  ///< per thread: the lowest slot its pairs write
   std::vector<std::vector<Vec<D>>> force_buf_;
   std::vector<std::vector<AngVec<D>>> torque_buf_;
 };

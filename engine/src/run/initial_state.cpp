@@ -2,7 +2,10 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <tuple>
 #include <numbers>
 #include <random>
 
@@ -28,6 +31,36 @@ InitialState explicit_state(const SceneConfig& sc) {
   }
   st.gravity = to_vec(sc.gravity);
   return st;
+}
+
+// particles.order = "layers": slots sorted by y layer (one largest diameter thick), then z layer,
+// then x. With OpenMP the particle passes and the force reduction split the slots into
+// contiguous blocks, and the pair loop the pairs (rows in slot order): in random slot order every
+// thread reads and writes the whole particle arrays, in layer order a block is a y slab and
+// touches its neighbours only. The y order survives shear (particles move across y only by
+// diffusion); the x order does not. Measured (10 000 spheres, nu 0.5, mu 0.5, strain 0.6,
+// 2 threads over 1): 1.0-1.2x in packing order, 1.4x in layer order (reports/performance).
+void order_by_layers(const Box<3>& box, double width, std::vector<Vec3>& x, std::vector<double>& radii,
+                     std::vector<std::int32_t>& species) {
+  const auto layer = [&](const Vec3& p, int d) { return static_cast<long>(std::floor((p[d] - box.lo()[d]) / width)); };
+  std::vector<std::size_t> idx(x.size());
+  std::iota(idx.begin(), idx.end(), std::size_t{0});
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+    const auto ka = std::make_tuple(layer(x[a], 1), layer(x[a], 2), x[a][0], a);
+    const auto kb = std::make_tuple(layer(x[b], 1), layer(x[b], 2), x[b][0], b);
+    return ka < kb;
+  });
+  std::vector<Vec3> xs(x.size());
+  std::vector<double> rs(x.size());
+  std::vector<std::int32_t> ss(x.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    xs[k] = x[idx[k]];
+    rs[k] = radii[idx[k]];
+    ss[k] = species[idx[k]];
+  }
+  x.swap(xs);
+  radii.swap(rs);
+  species.swap(ss);
 }
 
 }  // namespace
@@ -58,6 +91,8 @@ InitialState make_initial_state(const SceneConfig& sc) {
   } catch (const std::exception& e) {
     throw SceneError(fmt::format("scene key `particles.solids_fraction` = {}: {}", sc.solids_fraction, e.what()));
   }
+
+  if (sc.order == "layers") order_by_layers(st.box, 2.0 * *std::max_element(radii.begin(), radii.end()), x, radii, species);
 
   std::mt19937_64 rng(sc.seed ^ 0x9e3779b97f4a7c15ULL);  // a stream distinct from the packing's
   std::normal_distribution<double> gauss(0.0, 1.0);
