@@ -73,6 +73,21 @@ TEST_P(FastVersusAllPairs, SameForcesOnRandomDenseConfiguration) {
     for (int d = 0; d < 3; ++d) wrong_images += want.n[d] != nl.shift[k].n[d];
   }
   EXPECT_EQ(wrong_images, 0);
+
+  // Built on 2 or 3 threads (blocks of rows joined in order): exactly the same list.
+  for (int threads : {2, 3}) {
+    NeighbourList<3> par(0.3);
+    par.set_threads(threads);
+    par.build(p, box);
+    EXPECT_EQ(par.row_start, nl.row_start) << threads << " threads";
+    EXPECT_EQ(par.partner, nl.partner) << threads << " threads";
+    EXPECT_EQ(par.owner, nl.owner) << threads << " threads";
+    EXPECT_EQ(par.active, nl.active) << threads << " threads";
+    bool same_shifts = par.shift.size() == nl.shift.size();
+    for (std::size_t k = 0; same_shifts && k < nl.shift.size(); ++k)
+      for (int d = 0; d < 3; ++d) same_shifts = same_shifts && par.shift[k].n[d] == nl.shift[k].n[d];
+    EXPECT_TRUE(same_shifts) << threads << " threads";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -49,6 +49,7 @@
 
 #include "bagnold/box.hpp"
 #include "bagnold/force_inline.hpp"
+#include "bagnold/parallel.hpp"
 #include "bagnold/particles.hpp"
 
 namespace bagnold {
@@ -66,6 +67,10 @@ class NeighbourList {
     if (!(skin >= 0.0)) throw std::invalid_argument("neighbour skin must be >= 0");
     set_prune_fraction(prune_fraction);
   }
+
+  /// OpenMP threads for builds (the list is the same for any count; one thread stays outside
+  /// the OpenMP runtime, parallel.hpp).
+  void set_threads(int threads) { threads_ = std::max(1, threads); }
 
   /// Takes effect at the next build (or prune).
   void set_prune_fraction(double prune_fraction) {
@@ -107,10 +112,7 @@ class NeighbourList {
     bin(p, box);
     build_stencils(box);
 
-    // Rows in slot order. Each row is gathered in a small scratch buffer without branches (every
-    // candidate is written, and kept by advancing the end only if it is a pair: the tests j > i
-    // and "within reach" were half of all mispredicted branches of a run, callgrind
-    // --branch-sim), sorted there, then appended to the compressed arrays.
+    // Rows in slot order (rows() says how), sized by the most candidates any cell has.
     std::size_t most_candidates = 0;
     for (int cell = 0; cell < n_cells_total_; ++cell) {
       std::size_t cand = 0;
@@ -120,44 +122,29 @@ class NeighbourList {
       }
       most_candidates = std::max(most_candidates, cand);
     }
-    if (row_partner_.size() < most_candidates) {
-      row_partner_.resize(most_candidates);
-      row_shift_.resize(most_candidates);
-    }
     row_start.assign(n + 1, 0);
     partner.clear();
     shift.clear();
-    partner.reserve(prev_partner_.size() + prev_partner_.size() / 8 + 16);
-    shift.reserve(partner.capacity());
-    const Box<D> b = box;  // private copy (see prune)
-    const Vec<D>* const x = p.x.data();
-    const double* const radius = p.radius.data();
-    const std::uint8_t* const fixed = p.fixed.data();
-    std::uint32_t* const row_j = row_partner_.data();
-    PairShift<D>* const row_s = row_shift_.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      const int cell = cell_of_[i];
-      const Vec<D> xi = x[i];
-      const double ri = radius[i] + skin_;
-      const std::uint8_t fixed_i = fixed[i];
-      std::size_t m = 0;
-      for (int e = 0; e < stencil_count_[cell]; ++e) {
-        const int cc = stencil_cells_[kMaxStencil * cell + e];
-        const PairShift<D> image = stencil_shifts_[kMaxStencil * cell + e];
-        for (std::uint32_t c = cell_start_[cc]; c < cell_start_[cc + 1]; ++c) {
-          const std::uint32_t j = cell_particles_[c];
-          const double reach = ri + radius[j];
-          const bool keep = (j > i) & !(fixed_i & fixed[j]) & (b.image_shifted(xi, x[j], image).r2 < reach * reach);
-          row_j[m] = j;
-          row_s[m] = image;
-          m += keep ? 1 : 0;
-        }
+    if (threads_ <= 1) {
+      rows(p, box, 0, n, most_candidates, scratch_[0], partner, shift);
+    } else {
+      // Blocks of rows on each thread into its own arrays, joined in thread order: the same list
+      // as one thread builds (the build was ~13 % of a 2-thread run at N = 10 000, serial, perf).
+      scratch_.resize(static_cast<std::size_t>(threads_));
+#pragma omp parallel num_threads(threads_)
+      {
+        const int team = omp_get_num_threads(), t = omp_get_thread_num();
+        Scratch& sc = scratch_[t];
+        sc.partner.clear();
+        sc.shift.clear();
+        rows(p, box, block_begin(n, team, t), block_begin(n, team, t + 1), most_candidates, sc, sc.partner, sc.shift);
       }
-      sort_row(row_j, row_s, m);
-      partner.insert(partner.end(), row_j, row_j + m);
-      shift.insert(shift.end(), row_s, row_s + m);
-      row_start[i + 1] = static_cast<std::uint32_t>(partner.size());
+      for (int t = 0; t < threads_; ++t) {
+        partner.insert(partner.end(), scratch_[t].partner.begin(), scratch_[t].partner.end());
+        shift.insert(shift.end(), scratch_[t].shift.begin(), scratch_[t].shift.end());
+      }
     }
+    for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];  // rows() left the lengths
     owner.resize(partner.size());
     for (std::size_t i = 0; i < n; ++i)
       std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
@@ -170,22 +157,29 @@ class NeighbourList {
 
   /// Recompute `active` from the current positions and stored images (see the top comment).
   void prune(const Particles<D>& p, const Box<D>& box) {
-    const Box<D> b = box;  // a private copy: the stores below cannot force reloads of its doubles
-    const double s = prune_skin_;
-    const Vec<D>* const x = p.x.data();
-    const double* const radius = p.radius.data();
     const std::size_t n_pairs = partner.size();
     previous_active.swap(active);
     active.resize(n_pairs);
-    std::uint32_t* const out = active.data();
-    std::size_t m = 0;
-    for (std::size_t k = 0; k < n_pairs; ++k) {
-      const std::uint32_t i = owner[k], j = partner[k];
-      const double reach = radius[i] + radius[j] + s;
-      out[m] = static_cast<std::uint32_t>(k);  // kept only if the test passes: no branch
-      m += b.image_shifted(x[i], x[j], shift[k]).r2 < reach * reach ? 1 : 0;
+    if (threads_ <= 1) {
+      active.resize(prune_block(p, box, 0, n_pairs, active.data()));
+    } else {
+      // each thread its block of pairs into its own stretch of `active`, closed up in order after
+      std::vector<std::size_t>& kept = prune_kept_;
+      kept.assign(static_cast<std::size_t>(threads_), 0);
+#pragma omp parallel num_threads(threads_)
+      {
+        const int team = omp_get_num_threads(), t = omp_get_thread_num();
+        const std::size_t lo = block_begin(n_pairs, team, t);
+        kept[t] = prune_block(p, box, lo, block_begin(n_pairs, team, t + 1), active.data() + lo);
+      }
+      std::size_t m = kept[0];
+      for (int t = 1; t < threads_; ++t) {
+        const std::size_t lo = block_begin(n_pairs, threads_, t);
+        if (m != lo) std::copy(active.begin() + lo, active.begin() + lo + kept[t], active.begin() + m);
+        m += kept[t];
+      }
+      active.resize(m);
     }
-    active.resize(m);
     time_since_prune_ = 0.0;
     prune_bound_ = 0.0;
     ++n_prunes_;
@@ -247,6 +241,31 @@ class NeighbourList {
   }
 
  private:
+  // One build thread's working arrays: a row's candidates, and its block of rows.
+  struct Scratch {
+    std::vector<std::uint32_t> row_partner;
+    std::vector<PairShift<D>> row_shift;
+    std::vector<std::uint32_t> partner;
+    std::vector<PairShift<D>> shift;
+  };
+
+  /// Pairs [k_lo, k_hi) within the prune skin of contact, into out (ascending); returns how many.
+  std::size_t prune_block(const Particles<D>& p, const Box<D>& box, std::size_t k_lo, std::size_t k_hi,
+                          std::uint32_t* out) const {
+    const Box<D> b = box;  // a private copy: the stores below cannot force reloads of its doubles
+    const double s = prune_skin_;
+    const Vec<D>* const x = p.x.data();
+    const double* const radius = p.radius.data();
+    std::size_t m = 0;
+    for (std::size_t k = k_lo; k < k_hi; ++k) {
+      const std::uint32_t i = owner[k], j = partner[k];
+      const double reach = radius[i] + radius[j] + s;
+      out[m] = static_cast<std::uint32_t>(k);  // kept only if the test passes: no branch
+      m += b.image_shifted(x[i], x[j], shift[k]).r2 < reach * reach ? 1 : 0;
+    }
+    return m;
+  }
+
   /// The rebuild rule of the top comment for a gap `gap`: 2 B + gamma_dot h t > 0.9 gap.
   bool gap_may_have_closed(const Box<D>& box, double bound, double t, double gap) const {
     const double shear_term = std::abs(box.shear_rate()) * cutoff_ * t;
@@ -288,6 +307,48 @@ class NeighbourList {
     cell_particles_.assign(n, 0);
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  /// Rows [lo, hi) of the list, appended to out_partner and out_shift; each row's length goes to
+  /// row_start[i + 1]. Each row is gathered in the scratch buffer without branches (every
+  /// candidate is written, and kept by advancing the end only if it is a pair: the tests j > i
+  /// and "within reach" were half of all mispredicted branches of a run, callgrind --branch-sim),
+  /// sorted there, then appended.
+  void rows(const Particles<D>& p, const Box<D>& box, std::size_t lo, std::size_t hi, std::size_t most_candidates,
+            Scratch& sc, std::vector<std::uint32_t>& out_partner, std::vector<PairShift<D>>& out_shift) {
+    if (sc.row_partner.size() < most_candidates) {
+      sc.row_partner.resize(most_candidates);
+      sc.row_shift.resize(most_candidates);
+    }
+    const Box<D> b = box;  // private copy (see prune)
+    const Vec<D>* const x = p.x.data();
+    const double* const radius = p.radius.data();
+    const std::uint8_t* const fixed = p.fixed.data();
+    std::uint32_t* const row_j = sc.row_partner.data();
+    PairShift<D>* const row_s = sc.row_shift.data();
+    for (std::size_t i = lo; i < hi; ++i) {
+      const int cell = cell_of_[i];
+      const Vec<D> xi = x[i];
+      const double ri = radius[i] + skin_;
+      const std::uint8_t fixed_i = fixed[i];
+      std::size_t m = 0;
+      for (int e = 0; e < stencil_count_[cell]; ++e) {
+        const int cc = stencil_cells_[kMaxStencil * cell + e];
+        const PairShift<D> image = stencil_shifts_[kMaxStencil * cell + e];
+        for (std::uint32_t c = cell_start_[cc]; c < cell_start_[cc + 1]; ++c) {
+          const std::uint32_t j = cell_particles_[c];
+          const double reach = ri + radius[j];
+          const bool keep = (j > i) & !(fixed_i & fixed[j]) & (b.image_shifted(xi, x[j], image).r2 < reach * reach);
+          row_j[m] = j;
+          row_s[m] = image;
+          m += keep ? 1 : 0;
+        }
+      }
+      sort_row(row_j, row_s, m);
+      out_partner.insert(out_partner.end(), row_j, row_j + m);
+      out_shift.insert(out_shift.end(), row_s, row_s + m);
+      row_start[i + 1] = static_cast<std::uint32_t>(m);
+    }
   }
 
   /// Sort a row of m partners (and their shifts with them) by partner: insertion sort, rows
@@ -430,8 +491,9 @@ class NeighbourList {
   std::vector<std::uint8_t> stencil_count_;   ///< used slots per cell
   std::array<int, D> stencil_grid_{};         ///< the grid the stencils were made for
   std::array<bool, D> stencil_periodic_{};
-  std::vector<std::uint32_t> row_partner_;    ///< scratch: one row's candidates (build)
-  std::vector<PairShift<D>> row_shift_;
+  std::vector<Scratch> scratch_ = std::vector<Scratch>(1);  ///< per build thread
+  int threads_ = 1;
+  std::vector<std::size_t> prune_kept_;  ///< per thread: pairs its prune block kept
   std::vector<std::uint32_t> prev_row_start_, prev_partner_;
   std::vector<std::uint32_t> by_partner_start_, by_partner_;  ///< pairs of each particle as partner j
   double speed_bound_ = 0.0;  ///< B of the rebuild rule

@@ -220,7 +220,10 @@ class Simulation {
   }
 
   /// OpenMP threads for the contact loop (results are bit-reproducible for a given count).
-  void set_threads(int threads) { threads_ = std::max(1, threads); }
+  void set_threads(int threads) {
+    threads_ = std::max(1, threads);
+    nl_.set_threads(threads_);
+  }
   int threads() const { return threads_; }
 
  private:
