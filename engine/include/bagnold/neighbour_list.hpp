@@ -385,10 +385,25 @@ class NeighbourList {
       stencil_periodic_ = periodic;
     }
     std::array<int, D> c{};
-    for (int cell = 0; cell < n_cells_total_; ++cell) {
-      unflatten(cell, c);
-      if (same_grid && c[1] != 0 && c[1] != n_cells_[1] - 1) continue;
-      stencil(cell, c, box);
+    if (!same_grid) {
+      for (int cell = 0; cell < n_cells_total_; ++cell) {
+        unflatten(cell, c);
+        stencil(cell, c, box);
+      }
+      return;
+    }
+    // only the two rows at the y faces (flat index: x fastest, then y, then z)
+    const int layers = D == 3 ? n_cells_[D - 1] : 1;
+    for (int cy : {0, n_cells_[1] - 1}) {
+      for (int cz = 0; cz < layers; ++cz) {
+        for (int cx = 0; cx < n_cells_[0]; ++cx) {
+          c[0] = cx;
+          c[1] = cy;
+          if constexpr (D == 3) c[2] = cz;
+          stencil(flatten(c), c, box);
+        }
+      }
+      if (n_cells_[1] == 1) break;  // one row: it is both
     }
   }
 

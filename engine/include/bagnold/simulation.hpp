@@ -266,6 +266,8 @@ class Simulation {
       pass.inv_inertia = p_.inv_inertia.data();
     }
     wrap_slots_.resize(n);
+    f_old_.resize(n);
+    if constexpr (kRotation) tau_old_.resize(n);
     std::size_t n_wrap = 0;
     double max_c2 = 0.0;
     if (threads_ <= 1) {
@@ -281,8 +283,12 @@ class Simulation {
         const int team = omp_get_num_threads(), t = omp_get_thread_num();
         const std::size_t lo = block_begin(n, team, t);
         wrap_lo[t] = lo;
-        max_c2 = drift_slots<CompleteKick>(pass, lo, block_begin(n, team, t + 1), wrap_slots_.data() + lo,
-                                           wrap_count[t]);
+        const std::size_t hi = block_begin(n, team, t + 1);
+        max_c2 = drift_slots<CompleteKick>(pass, lo, hi, wrap_slots_.data() + lo, wrap_count[t]);
+        // the last step's f(t - dt), about to become the accumulators: cleared by block here, not
+        // by one serial memset after the region (2 % of a 2-thread run at N = 10 000, perf)
+        std::memset(static_cast<void*>(f_old_[lo].data()), 0, (hi - lo) * sizeof(Vec<D>));
+        if constexpr (kRotation) std::memset(static_cast<void*>(tau_old_[lo].data()), 0, (hi - lo) * sizeof(AngVec<D>));
       }
       for (int t = 0; t < threads_; ++t) {  // gather the per-thread lists (rarely non-empty)
         for (std::size_t k = 0; k < wrap_count[t]; ++k) wrap_slots_[n_wrap++] = wrap_slots_[wrap_lo[t] + k];
@@ -298,14 +304,13 @@ class Simulation {
       box_.wrap(p_.x[wrap_slots_[k]], p_.v[wrap_slots_[k]]);
       nl_.refresh_shifts_of(wrap_slots_[k], p_, box_);
     }
-    // f(t) is still needed for v*; the accumulators start from zero (memset: vector stores).
-    f_old_.resize(n);
+    // f(t) is still needed for v*; the accumulators start from zero (memset: vector stores; with
+    // threads already done in the region).
     std::swap(p_.f, f_old_);
-    std::memset(static_cast<void*>(p_.f.data()->data()), 0, n * sizeof(Vec<D>));
+    if (threads_ <= 1) std::memset(static_cast<void*>(p_.f.data()->data()), 0, n * sizeof(Vec<D>));
     if constexpr (kRotation) {
-      tau_old_.resize(n);
       std::swap(p_.tau, tau_old_);
-      std::memset(static_cast<void*>(p_.tau.data()->data()), 0, n * sizeof(AngVec<D>));
+      if (threads_ <= 1) std::memset(static_cast<void*>(p_.tau.data()->data()), 0, n * sizeof(AngVec<D>));
     }
   }
 
