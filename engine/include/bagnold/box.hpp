@@ -135,12 +135,6 @@ class Box {
     return out;
   }
 
-  /// image() for two particles that are both inside the box (so |dr_d| < L_d):
-  /// image_shifted(xi, xj, nearest_shift(xi, xj)).
-  BAGNOLD_FORCE_INLINE PairImage<D> image_inside(const Vec<D>& xi, const Vec<D>& xj) const {
-    return image_shifted(xi, xj, nearest_shift(xi, xj));
-  }
-
   /// The nearest image of j seen from i, for two particles inside the box. The y image and the
   /// z image follow from two comparisons each, without rounding; x still rounds, because the
   /// Lees-Edwards shift can take dr_x to (-2 L_x, 2 L_x). The comparisons are written as
@@ -165,8 +159,9 @@ class Box {
   }
 
   /// The separation to the image of j named by `s` (see PairShift), and its velocity shift.
-  /// The arithmetic of image_inside when s is the nearest shift, so a stored shift gives
-  /// bit-identical forces. No test of periodicity: an open dimension has n = 0, and subtracting
+  /// For two particles inside the box, image_shifted(xi, xj, nearest_shift(xi, xj)) is their
+  /// nearest image (what the list stores per pair), one arithmetic for every caller, so a
+  /// stored shift gives bit-identical forces. No test of periodicity: an open dimension has n = 0, and subtracting
   /// 0 * L changes nothing (not even the sign of a zero).
   BAGNOLD_FORCE_INLINE PairImage<D> image_shifted(const Vec<D>& xi, const Vec<D>& xj, const PairShift<D>& s) const {
     double c[D];
