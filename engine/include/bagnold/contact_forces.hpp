@@ -93,11 +93,12 @@ class ContactForces {
   const Normal& normal_law() const { return normal_; }
   const Tangential& tangential_law() const { return tangential_; }
 
-  /// Call after every neighbour-list build, so history follows its pair.
   // The loop visits only the active pairs (neighbour_list.hpp), so the history of every inactive
   // pair is kept at its reset value: a pair touching at the last step cannot be a prune skin
   // apart now, so this normally finds them reset already; it keeps "not visited => not
   // touching" exact whatever the step size.
+
+  /// Call after every neighbour-list build, so history follows its pair.
   void on_rebuild(const NeighbourList<D>& nl) {
     if constexpr (kHistory) {
       nl.carry_over(history_);
@@ -162,8 +163,8 @@ class ContactForces {
       const std::size_t n_pairs = nl.n_active();
       const std::size_t m_lo = block_begin(n_pairs, team, t), m_hi = block_begin(n_pairs, team, t + 1);
       // Rows are ascending and partners lie above their owner, so a thread writes no slot below
-      // the owner of its first pair: only [touch_lo, n) of its buffer is cleared and added (in
-      // slot order, particles.order = "layers", that is the upper part of the box only).
+      // the owner of its first pair: only [touch_lo, n) of its buffer is cleared and added (with
+      // particles.order = "layers", the slots of the upper part of the box).
       const std::size_t touch_lo = m_lo < m_hi ? nl.owner[nl.active[m_lo]] : n;
       touch_lo_[t] = touch_lo;
       Vec<D>* f = t == 0 ? p.f.data() : force_buf_[t].data();
