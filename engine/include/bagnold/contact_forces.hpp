@@ -41,11 +41,6 @@ constexpr std::size_t doubles_of() {
   }
 }
 
-/// The default `finish` of ContactForces::compute: nothing to do.
-struct NoFinish {
-  void operator()(std::size_t, std::size_t) const {}
-};
-
 /// The default velocities of ContactForces::compute: the ones stored in the particles.
 /// (Simulation passes its own, which predicts the end-of-step velocity from stored half-step
 /// values; a velocity source has these two members.)
@@ -134,21 +129,16 @@ class ContactForces {
   /// Zero the force (and torque) accumulators and add all contact forces (Zeroed: the caller
   /// has zeroed p.f and p.tau already, in a pass of its own over the particles).
   /// `threads` is explicit (not OpenMP's global default) so results depend only on arguments.
-  /// `finish(lo, hi)` is called once the forces of slots [lo, hi) are complete, by the thread
-  /// that owns those slots, inside the same parallel region (Simulation completes the velocity
-  /// update there: one fork-join fewer per step). `vel` gives the velocities the laws see
-  /// (StoredVelocity: p.v and p.w as they are).
-  template <bool Measure, bool Zeroed = false, class Finish = NoFinish, class Velocity = StoredVelocity<D>>
+  /// `vel` gives the velocities the laws see (StoredVelocity: p.v and p.w as they are).
+  template <bool Measure, bool Zeroed = false, class Velocity = StoredVelocity<D>>
   void compute(Particles<D>& p, const Box<D>& box, const NeighbourList<D>& nl, double dt,
-               ContactTally<D>* tally = nullptr, int threads = 1, const Finish& finish = {},
-               const Velocity& vel = {}) {
+               ContactTally<D>* tally = nullptr, int threads = 1, const Velocity& vel = {}) {
     const std::size_t n = p.size();
     AngVec<D>* tau = kTorque ? p.tau.data() : nullptr;
     if (threads <= 1) {  // inline, outside the OpenMP runtime (parallel.hpp says why)
       if (!Zeroed) clear(p.f.data(), tau, 0, n);
       pairs_in<Measure>(p, box, nl, dt, 0, nl.n_active(), p.f.data(), tau, tally, vel);
       wall_rows<Measure>(p, dt, 0, n, tally, vel);
-      finish(std::size_t{0}, n);
       return;
     }
     ensure_buffers(n, threads);
@@ -190,7 +180,6 @@ class ContactForces {
       }
       // each particle's wall contacts touch only that particle: no buffers needed
       wall_rows<Measure>(p, dt, lo, hi, my_tally, vel);
-      finish(lo, hi);
     }
     if constexpr (Measure) {
       if (tally) {

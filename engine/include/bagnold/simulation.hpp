@@ -84,7 +84,7 @@ class Simulation {
     if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be positive");
     forces_.set_walls(walls, p_.size());
     for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.v[i]);
-    // p.v holds full-step velocities here: the first step starts with a complete kick
+    // p.v holds full-step velocities here (kick_pending_ false): the first pass kicks only once
     rebuild();
     forces_.template compute<false>(p_, box_, nl_, dt_);
   }
@@ -171,9 +171,9 @@ class Simulation {
     }
     const PredictedVelocity vel = predicted_velocity();
     if (tally) {
-      forces_.template compute<true, true>(p_, box_, nl_, dt_, tally, threads_, NoFinish{}, vel);
+      forces_.template compute<true, true>(p_, box_, nl_, dt_, tally, threads_, vel);
     } else {
-      forces_.template compute<false, true>(p_, box_, nl_, dt_, nullptr, threads_, NoFinish{}, vel);
+      forces_.template compute<false, true>(p_, box_, nl_, dt_, nullptr, threads_, vel);
     }
     kick_pending_ = true;  // step 6, completed by the next step's pass or by synchronise()
     ++step_;
@@ -213,7 +213,7 @@ class Simulation {
   const Vec<D>& gravity() const { return gravity_; }
 
   /// The neighbour list's prune skin over its skin (NeighbourList::set_prune_fraction); the list
-  /// is rebuilt at once. Trajectories do not depend on it (tests/cpp/test_simulation.cpp).
+  /// is rebuilt at once. Trajectories do not depend on it (tests/cpp/test_pruning.cpp).
   void set_prune_fraction(double fraction) {
     nl_.set_prune_fraction(fraction);
     rebuild();
