@@ -28,10 +28,11 @@
 // appears in several entries, each with its own image, and at most one of them is within reach:
 // no pair is listed twice.
 //
-// Pruned list (a dual pair list, as GROMACS's dynamic pruning: an outer list of radius rlistOuter
-// pruned every nstlistPrune steps to rlistInner, Pall et al. 2020, J. Chem. Phys. 153, 134110;
-// manual.gromacs.org, nbnxm PairlistParams): the contact loop visits only `active`, the listed pairs whose gap was below
-// prune_skin = skin / 20 at the last prune; a prune is a pass over the list, repeated when the
+// Pruned list (a dual pair list, as GROMACS's dynamic pruning: an outer list of radius
+// rlistOuter pruned every nstlistPrune steps to rlistInner, Pall et al. 2020, J. Chem. Phys.
+// 153, 134110; manual.gromacs.org, nbnxm PairlistParams): the contact loop visits only
+// `active`, the listed pairs whose gap was below prune_skin = skin / 20 at the last prune (the
+// summary's neighbour_prunes counts them); a prune is a pass over the list, repeated when the
 // same bound with prune_skin in place of skin says an inactive pair could have closed its gap
 // (2 B' + gamma_dot h t' > 0.9 prune_skin, B' and t' counted since the prune). Every build ends
 // with a prune. In dense flow most listed pairs are not touching and most of the contact loop

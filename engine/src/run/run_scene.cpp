@@ -228,6 +228,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   js["wall_s"] = wall;
   js["particle_steps_per_s"] = wall > 0 ? static_cast<double>(n) * steps_done / wall : 0.0;
   js["neighbour_builds"] = sim.neighbours().n_builds();
+  js["neighbour_prunes"] = sim.neighbours().n_prunes();  // builds included (each ends with one)
   js["units"] = sc.sheared() ? "stress / (rho_p d^2 gamma_dot^2), temperature / (d gamma_dot)^2"
                              : "dimensional (scene units)";
   js[sc.sheared() ? "strain" : "time"] = sc.sheared() ? sc.strain : sc.time;
