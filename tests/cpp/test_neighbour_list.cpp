@@ -77,7 +77,7 @@ TEST_P(FastVersusAllPairs, SameForcesOnRandomDenseConfiguration) {
   // Built on 2 or 3 threads (blocks of rows joined in order): exactly the same list.
   for (int threads : {2, 3}) {
     NeighbourList<3> par(0.3);
-    par.set_threads(threads, /*always_parallel=*/true);
+    par.set_threads(threads);
     par.build(p, box);
     EXPECT_EQ(par.row_start, nl.row_start) << threads << " threads";
     EXPECT_EQ(par.partner, nl.partner) << threads << " threads";

@@ -69,17 +69,9 @@ class NeighbourList {
     set_prune_fraction(prune_fraction);
   }
 
-  /// OpenMP threads for builds and prunes (the list is the same for any count; one thread stays
-  /// outside the OpenMP runtime, parallel.hpp). A loop is split only when each thread gets at
-  /// least kMinParallelRows rows (build) or kMinParallelPairs pairs (prune): a fork-join costs
-  /// 3-20 us here (spinning / passive waiting, PROFILE.md), a row ~0.1 us and a pair ~3 ns, and
-  /// a prune comes every ~8 steps. `always_parallel` (for tests) splits whatever the size.
-  static constexpr std::size_t kMinParallelRows = 1024;
-  static constexpr std::size_t kMinParallelPairs = 8192;
-  void set_threads(int threads, bool always_parallel = false) {
-    threads_ = std::max(1, threads);
-    always_parallel_ = always_parallel;
-  }
+  /// OpenMP threads for builds (the list is the same for any count; one thread stays outside
+  /// the OpenMP runtime, parallel.hpp).
+  void set_threads(int threads) { threads_ = std::max(1, threads); }
 
   /// Takes effect at the next build (or prune).
   void set_prune_fraction(double prune_fraction) {
@@ -134,7 +126,7 @@ class NeighbourList {
     row_start.assign(n + 1, 0);
     partner.clear();
     shift.clear();
-    if (threads_ <= 1 || (!always_parallel_ && n < kMinParallelRows * threads_)) {
+    if (threads_ <= 1) {
       rows(p, box, 0, n, most_candidates, scratch_[0], partner, shift);
     } else {
       // Blocks of rows on each thread into its own arrays, joined in thread order: the same list
@@ -169,7 +161,7 @@ class NeighbourList {
     const std::size_t n_pairs = partner.size();
     previous_active.swap(active);
     active.resize(n_pairs);
-    if (threads_ <= 1 || (!always_parallel_ && n_pairs < kMinParallelPairs * threads_)) {
+    if (threads_ <= 1) {
       active.resize(prune_block(p, box, 0, n_pairs, active.data()));
     } else {
       // each thread its block of pairs into its own stretch of `active`, closed up in order after
@@ -517,7 +509,6 @@ class NeighbourList {
   std::array<bool, D> stencil_periodic_{};
   std::vector<Scratch> scratch_ = std::vector<Scratch>(1);  ///< per build thread
   int threads_ = 1;
-  bool always_parallel_ = false;
   std::vector<std::size_t> prune_kept_;  ///< per thread: pairs its prune block kept
   std::vector<std::uint32_t> prev_row_start_, prev_partner_;
   std::vector<std::uint32_t> by_partner_start_, by_partner_;  ///< pairs of each particle as partner j

@@ -332,7 +332,7 @@ class Simulation {
 
   // The pass over slots [lo, hi); notes slots that left the box in to_wrap[0..n_wrap); returns
   // the largest |v_half - u(y)|^2. CompleteKick: p.v holds the last step's v_half, completed to
-  // v(t) = v_half + dt/2 a(t) first (the arithmetic of correct_slots, in the same order).
+  // v(t) = v_half + dt/2 a(t) first (the arithmetic of correct_velocities, in the same order).
   template <bool CompleteKick>
   static double drift_slots(const DriftPass pass, std::size_t lo, std::size_t hi, std::uint32_t* to_wrap,
                             std::size_t& n_wrap) {
@@ -425,13 +425,14 @@ class Simulation {
   // The deferred step 6, when the state is read between steps.
   void synchronise() const {
     if (!kick_pending_) return;
-    correct_slots(0, p_.size());
+    correct_velocities();
     kick_pending_ = false;
   }
 
-  // Step 6 for slots [lo, hi): v(t+dt) = v_half + dt/2 a(t+dt), in place (p.v holds v_half).
-  // dt/2 and g are copied to locals so the stores below cannot force their reload (see DriftPass).
-  void correct_slots(std::size_t lo, std::size_t hi) const {
+  // Step 6: v(t+dt) = v_half + dt/2 a(t+dt), in place (p.v holds v_half). dt/2 and g are copied
+  // to locals so the stores below cannot force their reload (see DriftPass).
+  void correct_velocities() const {
+    const std::size_t n = p_.size();
     const double h = 0.5 * dt_;
     double g[D];
     for (int k = 0; k < D; ++k) g[k] = gravity_[k];
@@ -439,7 +440,7 @@ class Simulation {
     const double* const inv_mass = p_.inv_mass.data();
     const double* const f = p_.f.data()->data();
     double* const v = p_.v.data()->data();
-    for (std::size_t i = lo; i < hi; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       if (fixed[i]) continue;
       const double inv_m = inv_mass[i];
       for (int k = 0; k < D; ++k) v[D * i + k] += h * (f[D * i + k] * inv_m + g[k]);
@@ -449,7 +450,7 @@ class Simulation {
       const double* const inv_inertia = p_.inv_inertia.data();
       const double* const tau = p_.tau.data()->data();
       double* const w = p_.w.data()->data();
-      for (std::size_t i = lo; i < hi; ++i) {
+      for (std::size_t i = 0; i < n; ++i) {
         if (fixed[i]) continue;
         const double c = h * inv_inertia[i];
         for (int k = 0; k < A; ++k) w[A * i + k] += c * tau[A * i + k];
