@@ -3,11 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "bagnold/contact/linear.hpp"
 #include "bagnold/contact/tangential_spring.hpp"
 #include "bagnold/init/packing.hpp"
+#include "bagnold/run/health_check.hpp"
+#include "bagnold/run/shear_observables.hpp"
 #include "bagnold/simulation.hpp"
 
 using namespace bagnold;
@@ -66,6 +70,41 @@ TEST(Threads, SameThreadCountIsBitReproducible) {
   for (std::size_t i = 0; i < a.particles().size(); ++i) {
     ASSERT_EQ(a.particles().x[i], b.particles().x[i]);
     ASSERT_EQ(a.particles().w[i], b.particles().w[i]);
+  }
+}
+
+// The check and sample passes of `bagnold run` on 1, 2 and 3 threads (reduce_blocks): the same
+// slots named (the first non-finite one, the first of the fastest), sums equal to rounding.
+TEST(Threads, StateScanAndSampleAgreeAcrossThreadCounts) {
+  Sim sim = make(1);
+  ContactTally<3> tally;
+  for (int s = 0; s < 50; ++s) sim.step(s == 49 ? &tally : nullptr);
+  Particles<3> p = sim.particles();
+  const StateScan one = scan_state(p, sim.box(), 1);
+  const ShearSample sample_one = ShearSample::measure(p, sim.box(), tally, sim.time(), {}, 1);
+  for (const int threads : {2, 3}) {
+    const StateScan s = scan_state(p, sim.box(), threads);
+    EXPECT_TRUE(s.finite);
+    EXPECT_EQ(s.fastest_slot, one.fastest_slot) << threads << " threads";
+    EXPECT_EQ(s.fastest_speed, one.fastest_speed) << threads << " threads";
+    EXPECT_NEAR(s.kinetic_energy, one.kinetic_energy, 1e-12 * one.kinetic_energy) << threads << " threads";
+    const ShearSample sample = ShearSample::measure(p, sim.box(), tally, sim.time(), {}, threads);
+    for (std::size_t k = 0; k < kSampleColumns.size(); ++k) {
+      EXPECT_NEAR(sample.values[k], sample_one.values[k], 1e-12 * (1.0 + std::abs(sample_one.values[k])))
+          << kSampleColumns[k] << ", " << threads << " threads";
+    }
+  }
+  // the fastest particle copied to a later slot (in the last block): the earlier slot is named
+  p.v[p.size() - 1] = p.v[one.fastest_slot];
+  p.x[p.size() - 1] = p.x[one.fastest_slot];
+  for (const int threads : {1, 2, 3}) EXPECT_EQ(scan_state(p, sim.box(), threads).fastest_slot, one.fastest_slot);
+  // two non-finite particles in different blocks: the first is named
+  p.v[p.size() - 2][0] = std::numeric_limits<double>::quiet_NaN();
+  p.x[p.size() / 2 - 1][2] = std::numeric_limits<double>::infinity();
+  for (const int threads : {1, 2, 3}) {
+    const StateScan s = scan_state(p, sim.box(), threads);
+    EXPECT_FALSE(s.finite);
+    EXPECT_EQ(s.bad_slot, p.size() / 2 - 1) << threads << " threads";
   }
 }
 

@@ -153,29 +153,36 @@ class ContactForces {
       const std::size_t n_pairs = nl.n_active();
       const std::size_t m_lo = block_begin(n_pairs, team, t), m_hi = block_begin(n_pairs, team, t + 1);
       // Rows are ascending and partners lie above their owner, so a thread writes no slot below
-      // the owner of its first pair: only [touch_lo, n) of its buffer is cleared and added (with
+      // the owner of its first pair: only [touch_lo, n) of its buffer is added (with
       // particles.order = "layers", the slots of the upper part of the box).
       const std::size_t touch_lo = m_lo < m_hi ? nl.owner[nl.active[m_lo]] : n;
       touch_lo_[t] = touch_lo;
+      // Thread 0 adds into p.f itself; the others into their buffers, which are all zero here:
+      // the sum below zeroes what it reads, so no pass clears them and no barrier is needed
+      // before the pairs (a clear pass and a barrier were ~5 us of a 2-thread step at N = 10 000).
       Vec<D>* f = t == 0 ? p.f.data() : force_buf_[t].data();
       AngVec<D>* my_tau = nullptr;
       if constexpr (kTorque) my_tau = t == 0 ? p.tau.data() : torque_buf_[t].data();
-      if (t > 0) {
-        clear(f, my_tau, touch_lo, n);
-      } else if (!Zeroed) {
-        clear(f, my_tau, 0, n);
-      }
+      if (t == 0 && !Zeroed) clear(f, my_tau, 0, n);
       ContactTally<D>* my_tally = Measure ? &tallies[t] : nullptr;
-#pragma omp barrier
       pairs_in<Measure>(p, box, nl, dt, m_lo, m_hi, f, my_tau, my_tally, vel);
 #pragma omp barrier
+      // by slot block: the buffer a thread adds is mostly its own, still in its cache (an even
+      // split of [lowest touch_lo, n) instead moved the buffers between cores and made the
+      // step slower: forces phase 0.39 s against 0.31 s, N = 10 000, layers, strain 2)
       const std::size_t lo = block_begin(n, team, t), hi = block_begin(n, team, t + 1);
       for (int s = 1; s < team; ++s) {  // buffer by buffer: each slot still adds them in thread order
-        const Vec<D>* const fs = force_buf_[s].data();
-        for (std::size_t i = std::max(lo, touch_lo_[s]); i < hi; ++i) p.f[i] += fs[i];
+        Vec<D>* const fs = force_buf_[s].data();
+        for (std::size_t i = std::max(lo, touch_lo_[s]); i < hi; ++i) {
+          p.f[i] += fs[i];
+          fs[i].setZero();
+        }
         if constexpr (kTorque) {
-          const AngVec<D>* const ts = torque_buf_[s].data();
-          for (std::size_t i = std::max(lo, touch_lo_[s]); i < hi; ++i) p.tau[i] += ts[i];
+          AngVec<D>* const ts = torque_buf_[s].data();
+          for (std::size_t i = std::max(lo, touch_lo_[s]); i < hi; ++i) {
+            p.tau[i] += ts[i];
+            ts[i].setZero();
+          }
         }
       }
       // each particle's wall contacts touch only that particle: no buffers needed
@@ -364,6 +371,7 @@ class ContactForces {
     }
   }
 
+  // the per-thread buffers, zero on allocation and after every compute
   void ensure_buffers(std::size_t n, int n_threads) {
     if (static_cast<int>(force_buf_.size()) != n_threads || (n_threads > 1 && force_buf_[1].size() != n)) {
       force_buf_.assign(n_threads, {});

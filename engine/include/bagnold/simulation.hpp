@@ -429,10 +429,24 @@ class Simulation {
     kick_pending_ = false;
   }
 
-  // Step 6: v(t+dt) = v_half + dt/2 a(t+dt), in place (p.v holds v_half). dt/2 and g are copied
-  // to locals so the stores below cannot force their reload (see DriftPass).
+  // Step 6: v(t+dt) = v_half + dt/2 a(t+dt), in place (p.v holds v_half); by block on the
+  // simulation's threads (it precedes every check and sample: serial, it was ~1 % of a 2-thread
+  // run at N = 10 000, perf).
   void correct_velocities() const {
     const std::size_t n = p_.size();
+    if (threads_ <= 1) {
+      correct_slots(0, n);
+      return;
+    }
+#pragma omp parallel num_threads(threads_)
+    {
+      const int team = omp_get_num_threads(), t = omp_get_thread_num();
+      correct_slots(block_begin(n, team, t), block_begin(n, team, t + 1));
+    }
+  }
+
+  // dt/2 and g are copied to locals so the stores below cannot force their reload (see DriftPass)
+  void correct_slots(std::size_t lo, std::size_t hi) const {
     const double h = 0.5 * dt_;
     double g[D];
     for (int k = 0; k < D; ++k) g[k] = gravity_[k];
@@ -440,7 +454,7 @@ class Simulation {
     const double* const inv_mass = p_.inv_mass.data();
     const double* const f = p_.f.data()->data();
     double* const v = p_.v.data()->data();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = lo; i < hi; ++i) {
       if (fixed[i]) continue;
       const double inv_m = inv_mass[i];
       for (int k = 0; k < D; ++k) v[D * i + k] += h * (f[D * i + k] * inv_m + g[k]);
@@ -450,7 +464,7 @@ class Simulation {
       const double* const inv_inertia = p_.inv_inertia.data();
       const double* const tau = p_.tau.data()->data();
       double* const w = p_.w.data()->data();
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = lo; i < hi; ++i) {
         if (fixed[i]) continue;
         const double c = h * inv_inertia[i];
         for (int k = 0; k < A; ++k) w[A * i + k] += c * tau[A * i + k];

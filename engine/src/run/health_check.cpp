@@ -1,5 +1,7 @@
 #include "bagnold/run/health_check.hpp"
 
+#include "bagnold/parallel.hpp"
+
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -17,24 +19,38 @@ const char* to_string(HealthStop s) {
   return "none";
 }
 
-StateScan scan_state(const Particles<3>& p, const Box<3>& box) {
-  StateScan s;
-  double fastest2 = -1.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!p.x[i].allFinite() || !p.v[i].allFinite() || !p.w[i].allFinite()) {
-      s.finite = false;
-      s.bad_slot = i;
-      return s;
+StateScan scan_state(const Particles<3>& p, const Box<3>& box, int threads) {
+  // a block's partial scan; fastest_speed holds the squared speed until the end (-1: none)
+  const auto block = [&](std::size_t lo, std::size_t hi) {
+    StateScan s;
+    s.fastest_speed = -1.0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (!p.x[i].allFinite() || !p.v[i].allFinite() || !p.w[i].allFinite()) {
+        s.finite = false;
+        s.bad_slot = i;
+        return s;
+      }
+      if (p.fixed[i]) continue;
+      const double c2 = (p.v[i] - box.streaming_velocity(p.x[i])).squaredNorm();
+      s.kinetic_energy += 0.5 * (p.mass[i] * c2 + p.inertia[i] * p.w[i].squaredNorm());
+      if (c2 > s.fastest_speed) {
+        s.fastest_speed = c2;
+        s.fastest_slot = i;
+      }
     }
-    if (p.fixed[i]) continue;
-    const double c2 = (p.v[i] - box.streaming_velocity(p.x[i])).squaredNorm();
-    s.kinetic_energy += 0.5 * (p.mass[i] * c2 + p.inertia[i] * p.w[i].squaredNorm());
-    if (c2 > fastest2) {
-      fastest2 = c2;
-      s.fastest_slot = i;
-    }
-  }
-  s.fastest_speed = std::sqrt(std::max(fastest2, 0.0));
+    return s;
+  };
+  // blocks in slot order: the first non-finite slot and the first of equally fast ones win, as
+  // in one pass
+  const auto combine = [](const StateScan& a, const StateScan& b) {
+    if (!a.finite) return a;
+    if (!b.finite) return b;
+    StateScan s = b.fastest_speed > a.fastest_speed ? b : a;
+    s.kinetic_energy = a.kinetic_energy + b.kinetic_energy;
+    return s;
+  };
+  StateScan s = reduce_blocks<StateScan>(p.size(), threads, block, combine);
+  s.fastest_speed = std::sqrt(std::max(s.fastest_speed, 0.0));
   return s;
 }
 

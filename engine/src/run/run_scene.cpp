@@ -184,7 +184,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
           checks_since_snapshot = 0;
         }
         if (sample) {
-          samples.push_back(ShearSample::measure(sim.particles(), sim.box(), tally, sim.time(), scales));
+          samples.push_back(ShearSample::measure(sim.particles(), sim.box(), tally, sim.time(), scales, sim.threads()));
           if (series) series->append(samples.back().values);
         }
       } else {

@@ -72,7 +72,7 @@ struct HealthLimits {
 };
 
 /// One pass over the particles: the first non-finite one, the fluctuation kinetic energy and the
-/// fastest particle (fluctuation speed).
+/// fastest particle (fluctuation speed); on `threads` threads (one: the serial pass exactly).
 struct StateScan {
   bool finite = true;
   std::size_t bad_slot = 0;
@@ -80,7 +80,7 @@ struct StateScan {
   std::size_t fastest_slot = 0;
   double fastest_speed = 0.0;
 };
-StateScan scan_state(const Particles<3>& p, const Box<3>& box);
+StateScan scan_state(const Particles<3>& p, const Box<3>& box, int threads = 1);
 
 /// Geometry of a pair (j == i: i against a wall) for the messages.
 struct PairFacts {
@@ -120,7 +120,7 @@ class HealthMonitor {
           f.m_eff, f.r_eff, std::max(f.relative_speed, lim_.impact_speed));
       return f;
     };
-    const StateScan scan = scan_state(p, sim.box());
+    const StateScan scan = scan_state(p, sim.box(), sim.threads());
     if (!scan.finite) {
       const std::size_t j = closest_partner(p, sim.box(), sim.neighbours(), scan.bad_slot);
       return non_finite(sim.steps(), tc(pair_facts(p, sim.box(), scan.bad_slot, j)));

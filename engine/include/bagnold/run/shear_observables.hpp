@@ -15,6 +15,7 @@
 
 #include "bagnold/box.hpp"
 #include "bagnold/contact_tally.hpp"
+#include "bagnold/parallel.hpp"
 #include "bagnold/particles.hpp"
 
 namespace bagnold {
@@ -41,32 +42,62 @@ struct ShearScales {
 struct ShearSample {
   std::array<double, kSampleColumns.size()> values{};
 
-  /// Measure the state after a step whose contact loop filled `tally`.
+  /// Measure the state after a step whose contact loop filled `tally`; the passes over the
+  /// particles on `threads` threads (one: exactly the serial sums).
   static ShearSample measure(const Particles<3>& p, const Box<3>& box, const ContactTally<3>& tally,
-                             double time, const ShearScales& s) {
-    Mat3 kin = Mat3::Zero();
-    double mass = 0.0;
-    Vec3 momentum = Vec3::Zero();
-    Vec3 spin_sum = Vec3::Zero();
-    double inertia_sum = 0.0;
-    std::size_t free = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.fixed[i]) continue;
-      const Vec3 c = p.v[i] - box.streaming_velocity(p.x[i]);
-      kin += p.mass[i] * c * c.transpose();
-      mass += p.mass[i];
-      momentum += p.mass[i] * c;
-      spin_sum += p.inertia[i] * p.w[i];
-      inertia_sum += p.inertia[i];
-      ++free;
-    }
-    const Vec3 mean_spin = inertia_sum > 0 ? Vec3(spin_sum / inertia_sum) : Vec3::Zero();
-    double rot = 0.0, ke_rot = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.fixed[i]) continue;
-      rot += p.inertia[i] * (p.w[i] - mean_spin).squaredNorm();
-      ke_rot += 0.5 * p.inertia[i] * p.w[i].squaredNorm();
-    }
+                             double time, const ShearScales& s, int threads = 1) {
+    struct Sums {
+      Mat3 kin = Mat3::Zero();
+      double mass = 0.0;
+      Vec3 momentum = Vec3::Zero();
+      Vec3 spin_sum = Vec3::Zero();
+      double inertia_sum = 0.0;
+      std::size_t free = 0;
+    };
+    const Sums sums = reduce_blocks<Sums>(
+        p.size(), threads,
+        [&](std::size_t lo, std::size_t hi) {
+          Sums a;
+          for (std::size_t i = lo; i < hi; ++i) {
+            if (p.fixed[i]) continue;
+            const Vec3 c = p.v[i] - box.streaming_velocity(p.x[i]);
+            a.kin += p.mass[i] * c * c.transpose();
+            a.mass += p.mass[i];
+            a.momentum += p.mass[i] * c;
+            a.spin_sum += p.inertia[i] * p.w[i];
+            a.inertia_sum += p.inertia[i];
+            ++a.free;
+          }
+          return a;
+        },
+        [](Sums a, const Sums& b) {
+          a.kin += b.kin;
+          a.mass += b.mass;
+          a.momentum += b.momentum;
+          a.spin_sum += b.spin_sum;
+          a.inertia_sum += b.inertia_sum;
+          a.free += b.free;
+          return a;
+        });
+    const Mat3& kin = sums.kin;
+    const double mass = sums.mass;
+    const Vec3& momentum = sums.momentum;
+    const std::size_t free = sums.free;
+    const Vec3 mean_spin = sums.inertia_sum > 0 ? Vec3(sums.spin_sum / sums.inertia_sum) : Vec3::Zero();
+    using Pair = std::array<double, 2>;  // sum I |w - <w>|^2, sum I |w|^2 / 2
+    const Pair spin = reduce_blocks<Pair>(
+        p.size(), threads,
+        [&](std::size_t lo, std::size_t hi) {
+          Pair a{0.0, 0.0};
+          for (std::size_t i = lo; i < hi; ++i) {
+            if (p.fixed[i]) continue;
+            a[0] += p.inertia[i] * (p.w[i] - mean_spin).squaredNorm();
+            a[1] += 0.5 * p.inertia[i] * p.w[i].squaredNorm();
+          }
+          return a;
+        },
+        [](const Pair& a, const Pair& b) { return Pair{a[0] + b[0], a[1] + b[1]}; });
+    const double rot = spin[0], ke_rot = spin[1];
     const double V = box.volume();
     const Mat3 pk = kin / V / s.stress;
     const Mat3 pt = (kin + tally.contact_stress_sum) / V / s.stress;
