@@ -19,6 +19,7 @@ void register_run(CLI::App& app) {
     std::vector<std::string> sets;
     int threads = 1;
     bool quiet = false;
+    bool timing = false;
     std::string checkpoint;
     std::string restart;
   };
@@ -35,6 +36,9 @@ void register_run(CLI::App& app) {
   cmd->add_option("--set", args->sets, "override a scene key, e.g. --set run.strain=10 (repeatable)");
   cmd->add_option("--threads", args->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   cmd->add_flag("--quiet", args->quiet, "no progress line");
+  cmd->add_flag("--timing", args->timing,
+                "time the phases of every step (integrate, neighbour build, neighbour prune, forces, checks and "
+                "samples): summary key timing_s, wall seconds");
   cmd->add_option("--checkpoint", args->checkpoint,
                   "checkpoint file, rewritten atomically every run.checkpoint_every steps");
   cmd->add_option("--restart", args->restart, "continue from a checkpoint of the same scene")
@@ -46,6 +50,7 @@ void register_run(CLI::App& app) {
       opt.out_h5 = args->out;
       opt.summary_json = args->summary;
       opt.threads = args->threads;
+      opt.timing = args->timing;
       opt.progress = !args->quiet && isatty(STDERR_FILENO);
       opt.checkpoint = args->checkpoint;
       opt.restart = args->restart;

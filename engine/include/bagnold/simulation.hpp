@@ -44,6 +44,7 @@
 #include "bagnold/force_inline.hpp"
 #include "bagnold/parallel.hpp"
 #include "bagnold/particles.hpp"
+#include "bagnold/step_timing.hpp"
 #include "bagnold/wall.hpp"
 
 namespace bagnold {
@@ -151,15 +152,19 @@ class Simulation {
 
   /// Advance one step; when `tally` is given the contact loop records stresses for this step.
   void step(ContactTally<D>* tally = nullptr) {
+    const double t_start = timing_ ? StepTiming::now() : 0.0;
     if (kick_pending_) {
       kick_drift_predict<true>();
     } else {
       kick_drift_predict<false>();
     }
+    const double t_drifted = timing_ ? StepTiming::now() : 0.0;
     const double offset_before = box_.offset();
     box_.advance(dt_);
+    bool built = false;
     if (nl_.needs_rebuild(box_)) {
       rebuild();  // ends with a prune
+      built = true;
     } else {
       if (std::abs(box_.offset() - offset_before) > 0.5 * box_.length()[0]) {
         nl_.refresh_all_shifts(p_, box_);  // the offset wrapped by L_x: every image across y moved
@@ -169,6 +174,7 @@ class Simulation {
         forces_.on_prune(nl_);
       }
     }
+    const double t_listed = timing_ ? StepTiming::now() : 0.0;
     const PredictedVelocity vel = predicted_velocity();
     if (tally) {
       forces_.template compute<true, true>(p_, box_, nl_, dt_, tally, threads_, vel);
@@ -178,6 +184,11 @@ class Simulation {
     kick_pending_ = true;  // step 6, completed by the next step's pass or by synchronise()
     ++step_;
     time_ += dt_;
+    if (timing_) {
+      timing_->integrate += t_drifted - t_start;
+      (built ? timing_->neighbour_build : timing_->neighbour_prune) += t_listed - t_drifted;
+      timing_->forces += StepTiming::now() - t_listed;
+    }
   }
 
   /// Stop with a clear message if any position or velocity is not finite.
@@ -225,6 +236,9 @@ class Simulation {
     nl_.set_threads(threads_);
   }
   int threads() const { return threads_; }
+
+  /// Add the wall time of each phase of every following step to `timing` (nullptr: stop).
+  void set_timing(StepTiming* timing) { timing_ = timing; }
 
  private:
   // Steps 1-4 of the header in two loops over the particles (five passes before: 25 % of a
@@ -493,6 +507,7 @@ class Simulation {
   std::int64_t step_ = 0;
   double time_ = 0.0;
   int threads_ = 1;
+  StepTiming* timing_ = nullptr;
 };
 
 }  // namespace bagnold

@@ -157,6 +157,9 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
 
   Progress progress("bagnold run", static_cast<double>(total_steps), opt.progress, "steps");
   RunResult result;
+  StepTiming timing;
+  double checks_s = 0.0;  // health checks, snapshots, samples (with --timing)
+  if (opt.timing) sim.set_timing(&timing);
   const auto t0 = Clock::now();
   std::int64_t s = 0;
   try {
@@ -166,6 +169,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
       if (sample || save || s % sc.check_every == 0 || s == total_steps) {
         ContactTally<3> tally;
         sim.step(&tally);
+        const double t_check = opt.timing ? StepTiming::now() : 0.0;
         HealthVerdict verdict = health.check(sim, tally);
         if (!verdict.ok()) {
           stop = std::move(verdict);
@@ -187,6 +191,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
           samples.push_back(ShearSample::measure(sim.particles(), sim.box(), tally, sim.time(), scales, sim.threads()));
           if (series) series->append(samples.back().values);
         }
+        if (opt.timing) checks_s += StepTiming::now() - t_check;
       } else {
         sim.step();
       }
@@ -229,6 +234,15 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   js["particle_steps_per_s"] = wall > 0 ? static_cast<double>(n) * steps_done / wall : 0.0;
   js["neighbour_builds"] = sim.neighbours().n_builds();
   js["neighbour_prunes"] = sim.neighbours().n_prunes();  // builds included (each ends with one)
+  if (opt.timing) {
+    const double timed = timing.integrate + timing.neighbour_build + timing.neighbour_prune + timing.forces + checks_s;
+    js["timing_s"] = {{"integrate", timing.integrate},
+                      {"neighbour_build", timing.neighbour_build},
+                      {"neighbour_prune", timing.neighbour_prune},
+                      {"forces", timing.forces},
+                      {"checks_and_samples", checks_s},
+                      {"other", wall - timed}};
+  }
   js["units"] = sc.sheared() ? "stress / (rho_p d^2 gamma_dot^2), temperature / (d gamma_dot)^2"
                              : "dimensional (scene units)";
   js[sc.sheared() ? "strain" : "time"] = sc.sheared() ? sc.strain : sc.time;

@@ -14,6 +14,7 @@ struct RunOptions {
   std::string summary_json;  ///< "" = no summary file
   int threads = 1;
   bool progress = false;     ///< progress line on stderr
+  bool timing = false;       ///< time the phases of the steps (summary key timing_s)
   std::string checkpoint;    ///< checkpoint file written every run.checkpoint_every steps
   std::string restart;       ///< continue from this checkpoint (same scene required)
 };

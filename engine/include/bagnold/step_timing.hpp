@@ -1,0 +1,19 @@
+#pragma once
+// Wall time of the phases of a run's steps (`bagnold run --timing`), as LAMMPS's timing
+// breakdown at the end of a run: where the time goes, and how each phase scales with threads.
+// Off by default: a timed step reads the clock five times (~0.1 us, a few % of a 1000-sphere
+// step).
+#include <chrono>
+
+namespace bagnold {
+
+struct StepTiming {
+  double integrate = 0.0;        ///< half kicks, drift, Lees-Edwards re-insertion (s)
+  double neighbour_build = 0.0;  ///< list rebuilds, with their prune and history carry-over (s)
+  double neighbour_prune = 0.0;  ///< between builds: the list checks, prunes, image refreshes (s)
+  double forces = 0.0;           ///< the contact loop (s)
+
+  static double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+};
+
+}  // namespace bagnold
