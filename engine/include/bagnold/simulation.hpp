@@ -211,6 +211,7 @@ class Simulation {
   }
   Particles<D>& particles() {
     synchronise();
+    kick_tables_stale_ = true;  // masses or fixed flags may change
     return p_;
   }
   const Box<D>& box() const { return box_; }
@@ -262,7 +263,6 @@ class Simulation {
     pass.h = 0.5 * dt_;
     pass.dt = dt_;
     for (int k = 0; k < D; ++k) {
-      pass.g[k] = gravity_[k];
       // an open dimension never wraps: infinite faces make the inside test branch-free
       pass.lo[k] = box_.periodic(k) ? box_.lo()[k] : -std::numeric_limits<double>::infinity();
       pass.hi[k] = box_.periodic(k) ? box_.hi()[k] : std::numeric_limits<double>::infinity();
@@ -272,7 +272,9 @@ class Simulation {
     pass.x = p_.x.data()->data();
     pass.v = p_.v.data()->data();
     pass.f = p_.f.data()->data();
-    pass.inv_mass = p_.inv_mass.data();
+    refresh_kick_tables();
+    pass.inv_m_of = inv_m_of_.data();
+    pass.g_of = g_of_.empty() ? nullptr : g_of_.data();
     pass.fixed = p_.fixed.data();
     if constexpr (kRotation) {
       pass.w = p_.w.data()->data();
@@ -328,18 +330,37 @@ class Simulation {
     }
   }
 
+  // The drift pass's per-component tables: 1/m and g of each double of x, both 0 for a fixed
+  // particle (g only with gravity).
+  void refresh_kick_tables() {
+    const std::size_t n = p_.size();
+    if (!kick_tables_stale_ && inv_m_of_.size() == D * n) return;
+    bool gravity = false;  // any component other than +0 (x + 0 turns a -0 into +0; x + (-0) does not)
+    for (int k = 0; k < D; ++k) gravity = gravity || gravity_[k] != 0.0 || std::signbit(gravity_[k]);
+    inv_m_of_.resize(D * n);
+    g_of_.assign(gravity ? D * n : 0, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < D; ++k) {
+        inv_m_of_[D * i + k] = p_.fixed[i] ? 0.0 : p_.inv_mass[i];
+        if (gravity) g_of_[D * i + k] = p_.fixed[i] ? 0.0 : gravity_[k];
+      }
+    }
+    kick_tables_stale_ = false;
+  }
+
   // Everything the drift pass reads besides the particle arrays, passed by value: the pass
   // stores doubles through pointers, so any double the compiler cannot prove private (a member,
   // a captured reference) is reloaded after every store (perf: the pass's top cost).
   struct DriftPass {
     double h, dt, gamma_dot, y_centre;
-    double g[D], lo[D], hi[D];  ///< lo, hi: the box faces, -inf and +inf in open dimensions
+    double lo[D], hi[D];  ///< the box faces, -inf and +inf in open dimensions
     double* x;
     double* v;
     const double* f;
     double* w = nullptr;
     const double* tau = nullptr;
-    const double* inv_mass;
+    const double* inv_m_of;          ///< per component: 1/m, 0 if fixed (KickTables)
+    const double* g_of = nullptr;    ///< per component: g, 0 if fixed; nullptr without gravity
     const double* inv_inertia = nullptr;
     const std::uint8_t* fixed;
   };
@@ -347,56 +368,128 @@ class Simulation {
   // The pass over slots [lo, hi); notes slots that left the box in to_wrap[0..n_wrap); returns
   // the largest |v_half - u(y)|^2. CompleteKick: p.v holds the last step's v_half, completed to
   // v(t) = v_half + dt/2 a(t) first (the arithmetic of correct_velocities, in the same order).
+  // Three loops, each short and independent across particles: the kick and drift over the flat
+  // x, v, f arrays (kick_drift_flat), the spin kick (rotation only), the skin rule's speed. (One
+  // loop per particle was latency-bound: its chain f -> v -> x -> u(y) -> |c|^2 -> max was ~50
+  // cycles long; a loop per particle and component did not vectorise.)
   template <bool CompleteKick>
   static double drift_slots(const DriftPass pass, std::size_t lo, std::size_t hi, std::uint32_t* to_wrap,
                             std::size_t& n_wrap) {
-    const double h = pass.h, dt = pass.dt;
-    // Two loops: the kick and drift, then the box test and the skin rule's speed. In one loop
-    // each particle's chain f -> v -> x -> u(y) -> |c|^2 -> max was ~50 cycles long, and only ~3
-    // particles fit in the out-of-order window: the pass was latency-bound (perf: a third of
-    // its samples on the max).
-    for (std::size_t i = lo; i < hi; ++i) {
-      double* __restrict x = pass.x + D * i;
-      double* __restrict v = pass.v + D * i;
-      const double* __restrict f = pass.f + D * i;
-      const bool free = !pass.fixed[i];
-      const double inv_m = pass.inv_mass[i];
-      for (int k = 0; k < D; ++k) {
-        const double a = free ? f[k] * inv_m + pass.g[k] : 0.0;
-        const double v_now = CompleteKick ? v[k] + h * a : v[k];
-        const double vh = v_now + h * a;
-        v[k] = vh;
-        x[k] += vh * dt;
-      }
-      if constexpr (kRotation) {
-        constexpr int A = kAngDim<D>;
+    const bool inside = pass.g_of ? kick_drift_flat<CompleteKick, true>(pass, lo, hi)
+                                  : kick_drift_flat<CompleteKick, false>(pass, lo, hi);
+    if constexpr (kRotation) {
+      constexpr int A = kAngDim<D>;
+      const double h = pass.h;
+      for (std::size_t i = lo; i < hi; ++i) {
         double* __restrict w = pass.w + A * i;
         const double* __restrict tau = pass.tau + A * i;
-        const double c = free ? h * pass.inv_inertia[i] : 0.0;  // fixed: w prescribed, unchanged
+        const double c = pass.fixed[i] ? 0.0 : h * pass.inv_inertia[i];  // fixed: w prescribed, unchanged
         for (int k = 0; k < A; ++k) {
           if constexpr (CompleteKick) w[k] += c * tau[k];
           w[k] += c * tau[k];
         }
       }
     }
-    double max_c2 = 0.0;
+    // Slots that left the box: looked for only when the block's extent says one did (a few
+    // steps in a hundred at N = 10 000).
     std::size_t wrapped = 0;
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double* __restrict x = pass.x + D * i;
-      const double* __restrict v = pass.v + D * i;
-      bool inside = true;
-      for (int k = 0; k < D; ++k) inside &= (x[k] >= pass.lo[k]) & (x[k] < pass.hi[k]);  // &: no branches
-      if (!inside) [[unlikely]] to_wrap[wrapped++] = static_cast<std::uint32_t>(i);
+    if (!inside) [[unlikely]] {
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double* x = pass.x + D * i;
+        bool in = true;
+        for (int k = 0; k < D; ++k) in &= (x[k] >= pass.lo[k]) & (x[k] < pass.hi[k]);
+        if (!in) to_wrap[wrapped++] = static_cast<std::uint32_t>(i);
+      }
+    }
+    n_wrap = wrapped;
+    // |v_half - u(y)|^2 for the list's skin rule; four running maxima break the dependency chain
+    // (the maximum is exact, so it does not depend on their number)
+    constexpr int kChains = 4;
+    double max_c2[kChains] = {0.0, 0.0, 0.0, 0.0};
+    const auto c2_of = [&pass](std::size_t i) {
+      const double* x = pass.x + D * i;
+      const double* v = pass.v + D * i;
       const double u_x = pass.gamma_dot * (x[1] - pass.y_centre);
-      double c2 = 0.0;  // |v_half - u|^2, for the list's skin rule
+      double c2 = 0.0;
       for (int k = 0; k < D; ++k) {
         const double c = k == 0 ? v[k] - u_x : v[k];
         c2 += c * c;
       }
-      max_c2 = std::max(max_c2, c2);
+      return c2;
+    };
+    std::size_t i = lo;
+    for (; i + kChains <= hi; i += kChains) {
+      for (int q = 0; q < kChains; ++q) max_c2[q] = std::max(max_c2[q], c2_of(i + q));
     }
-    n_wrap = wrapped;
-    return max_c2;
+    for (; i < hi; ++i) max_c2[0] = std::max(max_c2[0], c2_of(i));
+    return std::max(std::max(max_c2[0], max_c2[1]), std::max(max_c2[2], max_c2[3]));
+  }
+
+  // Kick and drift of slots [lo, hi) over the flat arrays, two doubles per vector operation
+  // (GCC/Clang vector extensions: SSE2 on the x86-64 baseline), blocks of whole particles and
+  // whole vectors; returns whether every new position is inside the box faces (from the block's
+  // smallest and largest coordinates). The per-component tables (KickTables) give each double
+  // its particle's 1/m and g, both 0 for a fixed particle, so the arithmetic is that of the
+  // per-particle form exactly: a = f/m + g for a free particle, a = +0 for a fixed one.
+  template <bool CompleteKick, bool Gravity>
+  static bool kick_drift_flat(const DriftPass& pass, std::size_t lo, std::size_t hi) {
+    typedef double V2 __attribute__((vector_size(16)));
+    constexpr int kBlock = D % 2 == 0 ? D : 2 * D;  // doubles per block
+    constexpr int kVectors = kBlock / 2;
+    double* __restrict x = pass.x;
+    double* __restrict v = pass.v;
+    const double* __restrict f = pass.f;
+    const double* __restrict inv_m = pass.inv_m_of;
+    const double* __restrict g = pass.g_of;
+    const double h = pass.h, dt = pass.dt;
+    const double inf = std::numeric_limits<double>::infinity();
+    const V2 h2 = {h, h}, dt2 = {dt, dt};
+    V2 lowest[kVectors], highest[kVectors];
+    for (int q = 0; q < kVectors; ++q) {
+      lowest[q] = V2{inf, inf};
+      highest[q] = V2{-inf, -inf};
+    }
+    const auto load = [](const double* at) {
+      V2 out;
+      __builtin_memcpy(&out, at, sizeof out);  // the arrays are only 8-byte aligned
+      return out;
+    };
+    std::size_t j = D * lo;
+    const std::size_t end = D * hi;
+    for (; j + kBlock <= end; j += kBlock) {
+      for (int q = 0; q < kVectors; ++q) {
+        const std::size_t e = j + 2 * q;
+        const V2 a = Gravity ? load(f + e) * load(inv_m + e) + load(g + e) : load(f + e) * load(inv_m + e) + 0.0;
+        const V2 v_now = CompleteKick ? load(v + e) + h2 * a : load(v + e);
+        const V2 vh = v_now + h2 * a;
+        const V2 xn = load(x + e) + vh * dt2;
+        __builtin_memcpy(v + e, &vh, sizeof vh);
+        __builtin_memcpy(x + e, &xn, sizeof xn);
+        lowest[q] = xn < lowest[q] ? xn : lowest[q];
+        highest[q] = xn > highest[q] ? xn : highest[q];
+      }
+    }
+    double low[D], high[D];  // by component; element e of a block is component e % D
+    for (int k = 0; k < D; ++k) {
+      low[k] = inf;
+      high[k] = -inf;
+    }
+    for (int e = 0; e < kBlock; ++e) {
+      low[e % D] = std::min(low[e % D], lowest[e / 2][e % 2]);
+      high[e % D] = std::max(high[e % D], highest[e / 2][e % 2]);
+    }
+    for (; j < end; ++j) {  // the last particles (fewer than a block)
+      const double a = f[j] * inv_m[j] + (Gravity ? g[j] : 0.0);
+      const double v_now = CompleteKick ? v[j] + h * a : v[j];
+      const double vh = v_now + h * a;
+      v[j] = vh;
+      x[j] += vh * dt;
+      low[j % D] = std::min(low[j % D], x[j]);
+      high[j % D] = std::max(high[j % D], x[j]);
+    }
+    bool inside = true;
+    for (int k = 0; k < D; ++k) inside &= (low[k] >= pass.lo[k]) & (high[k] < pass.hi[k]);
+    return inside;
   }
 
   // The velocities the contact laws see during a step: v* = v_half + dt/2 a(t) and
@@ -502,6 +595,8 @@ class Simulation {
   Vec<D> gravity_;
   std::vector<Vec<D>> f_old_;      ///< f(t) during the step to t + dt (for v*)
   std::vector<AngVec<D>> tau_old_;
+  std::vector<double> inv_m_of_, g_of_;  ///< the drift pass's tables (refresh_kick_tables)
+  bool kick_tables_stale_ = true;
   std::vector<std::uint32_t> wrap_slots_;  ///< slots that left the box this step
   std::vector<std::size_t> wrap_count_, wrap_lo_;  ///< per thread: its wrapped slots, its first slot
   std::int64_t step_ = 0;
