@@ -15,6 +15,7 @@
 // Valid for pair distances below half the smallest periodic side; the neighbour list checks this.
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "bagnold/force_inline.hpp"
@@ -39,13 +40,15 @@ struct PairImage {
   double r2 = 0;    ///< |dr|^2
 };
 
-/// Which periodic image of j a listed pair uses, in whole box periods (held as doubles so the
-/// contact loop needs no conversion): the image is x_j + n_x L_x + n_y (offset, L_y) + n_z L_z.
+/// Which periodic image of j a listed pair uses, in whole box periods (-2..2; one byte each, so a
+/// pair's image is 3 bytes of the list rather than 24: the list's memory traffic, not the three
+/// conversions to double in image_shifted, is what the contact loop and the prune pay for):
+/// the image is x_j + n_x L_x + n_y (offset, L_y) + n_z L_z.
 /// The neighbour list stores one per pair (Box::nearest_shift) and keeps it current; for any pair
 /// closer than half a box side it names the nearest image.
 template <int D>
 struct PairShift {
-  double n[D] = {};
+  std::int8_t n[D] = {};
 };
 
 template <int D>
@@ -146,14 +149,15 @@ class Box {
     double c0 = xi[0] - xj[0];
     if (periodic_[1]) {
       const double c1 = xi[1] - xj[1];
-      s.n[1] = (c1 > half_L_[1] ? 1.0 : 0.0) - (c1 < -half_L_[1] ? 1.0 : 0.0);
-      c0 -= s.n[1] * offset_;
+      const double ny = (c1 > half_L_[1] ? 1.0 : 0.0) - (c1 < -half_L_[1] ? 1.0 : 0.0);
+      s.n[1] = static_cast<std::int8_t>(ny);
+      c0 -= ny * offset_;
     }
-    if (periodic_[0]) s.n[0] = round_half_away(c0 * inv_L_[0]);
+    if (periodic_[0]) s.n[0] = static_cast<std::int8_t>(round_half_away(c0 * inv_L_[0]));
     for (int d = 2; d < D; ++d) {
       if (!periodic_[d]) continue;
       const double c = xi[d] - xj[d];
-      s.n[d] = (c > half_L_[d] ? 1.0 : 0.0) - (c < -half_L_[d] ? 1.0 : 0.0);
+      s.n[d] = static_cast<std::int8_t>((c > half_L_[d] ? 1.0 : 0.0) - (c < -half_L_[d] ? 1.0 : 0.0));
     }
     return s;
   }
@@ -167,11 +171,13 @@ class Box {
     double c[D];
     for (int d = 0; d < D; ++d) c[d] = xi[d] - xj[d];
     PairImage<D> out;
-    c[1] -= s.n[1] * L_[1];
-    c[0] -= s.n[1] * offset_;
-    out.dvx = s.n[1] * image_speed();
-    c[0] -= s.n[0] * L_[0];
-    for (int d = 2; d < D; ++d) c[d] -= s.n[d] * L_[d];
+    double n[D];  // exact: small integers
+    for (int d = 0; d < D; ++d) n[d] = s.n[d];
+    c[1] -= n[1] * L_[1];
+    c[0] -= n[1] * offset_;
+    out.dvx = n[1] * image_speed();
+    c[0] -= n[0] * L_[0];
+    for (int d = 2; d < D; ++d) c[d] -= n[d] * L_[d];
     double r2 = 0.0;
     for (int d = 0; d < D; ++d) {
       out.dr[d] = c[d];

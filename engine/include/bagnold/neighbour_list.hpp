@@ -434,19 +434,19 @@ class NeighbourList {
     };
     const auto wrap = [](int unwrapped, int n_cells, int& wrapped) {
       wrapped = ((unwrapped % n_cells) + n_cells) % n_cells;
-      return static_cast<double>((unwrapped - wrapped) / n_cells);
+      return static_cast<std::int8_t>((unwrapped - wrapped) / n_cells);
     };
     std::array<int, D> nb{};
     PairShift<D> image;
     for (int dy = -1; dy <= 1; ++dy) {
       int cy = c[1] + dy;
       double shift_cells = 0.0;  // x displacement of the image row, in cell widths
-      image.n[1] = 0.0;
+      image.n[1] = 0;
       if (cy < 0 || cy >= n_cells_[1]) {
         if (!box.periodic(1)) continue;
         const int up = cy >= n_cells_[1] ? 1 : -1;
         cy -= up * n_cells_[1];
-        image.n[1] = static_cast<double>(up);
+        image.n[1] = static_cast<std::int8_t>(up);
         shift_cells = up * box.offset() / cell_width_[0];
       }
       int x_lo = c[0] - 1, x_hi = c[0] + 1;
@@ -455,7 +455,7 @@ class NeighbourList {
         x_hi = static_cast<int>(std::ceil(c[0] + 2 - shift_cells)) - 1;
       }
       for (int cx = x_lo; cx <= x_hi; ++cx) {
-        image.n[0] = 0.0;
+        image.n[0] = 0;
         int wx = cx;
         if (wx < 0 || wx >= n_cells_[0]) {
           if (!box.periodic(0)) continue;
@@ -466,7 +466,7 @@ class NeighbourList {
         if constexpr (D == 3) {
           for (int dz = -1; dz <= 1; ++dz) {
             int cz = c[2] + dz;
-            image.n[2] = 0.0;
+            image.n[2] = 0;
             if (cz < 0 || cz >= n_cells_[2]) {
               if (!box.periodic(2)) continue;
               image.n[2] = wrap(cz, n_cells_[2], cz);
