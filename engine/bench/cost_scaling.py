@@ -11,6 +11,14 @@ OMP_WAIT_POLICY=PASSIVE (run_bench.py says why). All runs (1 and 2 threads) star
 particles.order = "layers" (slots by y layer; initial_state.cpp says why it matters for threads
 and not otherwise), so the 2/1 ratio compares like with like.
 
+Every run is timed by phase (`bagnold run --timing`); the summary gives, per N, the median over
+repetitions of each phase's 1-thread time over its 2-thread time (which phases scale, which do
+not). The two vCPUs of a shared machine need not be equally fast: each repetition also runs one
+short 1-thread probe (N = 1000, nu of the N scan) pinned to CPU 0 and to CPU 1 (taskset). With the
+fixed, even split of work that bit-reproducible threads need, a 2-thread run is no faster than
+its slower half: 2 x (slower / faster) bounds the 2/1 ratio from above (`even_split_ceiling`,
+the median over repetitions), against the faster CPU's 1-thread speed.
+
 Memory: the engine's max RSS from GNU time (bench_common.run_scene), 1-thread runs. Per particle =
 (RSS(N) - RSS(N_min)) / (N - N_min), the smallest system being the baseline (executable,
 libraries, the scene), and the slope of a straight-line fit of RSS against N over all N.
@@ -18,6 +26,8 @@ libraries, the scene), and the slope of a straight-line fit of RSS against N ove
 from __future__ import annotations
 
 import itertools
+import os
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -42,40 +52,85 @@ def configs(p: dict) -> list[tuple[int, float]]:
     return list(dict.fromkeys(c))
 
 
+PHASES = ("integrate", "neighbour_build", "neighbour_prune", "forces", "checks_and_samples", "other")
+
+
 def run(work: Path, quick: bool, log=print) -> list[dict]:
     p = plan(quick)
     rows = []
     for rep, (n, nu), t in itertools.product(range(p["reps"]), configs(p), p["threads"]):
+        if (n, nu) == configs(p)[0] and t == p["threads"][0]:
+            rows += vcpu_probe(work, p, rep, log)
         probe = bc.scene(nu, n, p["k_star"], p["spc"], 1.0, 0.0, p["every"])
         timed = max(100, int(p["particle_steps"] / n))
         strain = timed * bc.dt_of(probe)
         doc = bc.scene(nu, n, p["k_star"], p["spc"], strain, 0.2 * strain, p["every"], order="layers")
-        s = bc.run_scene(work / f"cost_n{n}_nu{nu:g}_t{t}_r{rep}", doc, threads=t)
+        s = bc.run_scene(work / f"cost_n{n}_nu{nu:g}_t{t}_r{rep}", doc, threads=t, args=["--timing"])
         rows.append({"n": n, "nu": nu, "threads": t, "rep": rep, "steps": s["steps"], "wall_s": s["wall_s"],
                      "proc_wall_s": s["proc_wall_s"], "particle_steps_per_s": s["particle_steps_per_s"],
                      "max_rss_kb": s["max_rss_kb"], "startup_s": s["proc_wall_s"] - s["wall_s"], "neighbour_builds": s["neighbour_builds"],
-                     "contacts_per_particle": s["steady"]["contacts_per_particle"]["mean"], "load": bc.load()[0]})
+                     "contacts_per_particle": s["steady"]["contacts_per_particle"]["mean"], "load": bc.load()[0]}
+                    | {f"t_{k}": s["timing_s"][k] for k in PHASES})
         log(f"  N={n:6d} nu={nu:<4g} threads={t} rep {rep}: {rows[-1]['particle_steps_per_s']:.3g} p-steps/s, "
             f"RSS {s['max_rss_kb'] / 1024:.1f} MiB, start-up {rows[-1]['startup_s']:.1f} s")
     return rows
 
 
+def vcpu_probe(work: Path, p: dict, rep: int, log=print) -> list[dict]:
+    """The same short 1-thread run pinned to CPU 0, then CPU 1 (nothing without taskset or 2 CPUs)."""
+    if not shutil.which("taskset") or (os.cpu_count() or 1) < 2:
+        return []
+    n = 1000
+    probe = bc.scene(p["n_nu"], n, p["k_star"], p["spc"], 1.0, 0.0, p["every"])
+    strain = max(100, int(p["particle_steps"] / n / 4)) * bc.dt_of(probe)
+    doc = bc.scene(p["n_nu"], n, p["k_star"], p["spc"], strain, 0.2 * strain, p["every"], order="layers")
+    out = []
+    for cpu in (0, 1):
+        s = bc.run_scene(work / f"vcpu{cpu}_r{rep}", doc, threads=1, wrapper=["taskset", "-c", str(cpu)])
+        out.append({"probe_cpu": cpu, "rep": rep, "n": n, "nu": p["n_nu"], "threads": 1,
+                    "particle_steps_per_s": s["particle_steps_per_s"], "load": bc.load()[0]})
+    log(f"  vCPU probe rep {rep}: CPU 0 {out[0]['particle_steps_per_s']:.3g}, CPU 1 {out[1]['particle_steps_per_s']:.3g} p-steps/s")
+    return out
+
+
 def summarise(rows: list[dict]) -> dict:
+    probes = [r for r in rows if "probe_cpu" in r]
+    rows = [r for r in rows if "probe_cpu" not in r]
     med = {}
     for (n, nu, t) in sorted({(r["n"], r["nu"], r["threads"]) for r in rows}):
         sel = [r for r in rows if (r["n"], r["nu"], r["threads"]) == (n, nu, t)]
         med[(n, nu, t)] = {"n": n, "nu": nu, "threads": t, "particle_steps_per_s": bc.median(r["particle_steps_per_s"] for r in sel),
                            "max_rss_kb": bc.median(r["max_rss_kb"] for r in sel),
                            "startup_s": bc.median(r["startup_s"] for r in sel), "reps": len(sel)}
-    ratios = {}
+    ratios, phases = {}, {}
     for (n, nu) in sorted({(r["n"], r["nu"]) for r in rows}):
-        per_rep = []
+        per_rep, per_phase = [], {k: [] for k in PHASES}
         for rep in sorted({r["rep"] for r in rows}):
             one = [r for r in rows if (r["n"], r["nu"], r["rep"], r["threads"]) == (n, nu, rep, 1)]
             two = [r for r in rows if (r["n"], r["nu"], r["rep"], r["threads"]) == (n, nu, rep, 2)]
             if one and two:
                 per_rep.append(two[0]["particle_steps_per_s"] / one[0]["particle_steps_per_s"])
+                for k in PHASES:
+                    if one[0].get(f"t_{k}", 0) > 0 and two[0].get(f"t_{k}", 0) > 0:
+                        # per step: the two runs have the same step count
+                        per_phase[k].append(one[0][f"t_{k}"] / two[0][f"t_{k}"])
         ratios[(n, nu)] = bc.median(per_rep)
+        phases[(n, nu)] = {k: bc.median(v) for k, v in per_phase.items() if v}
+        one_t = [r for r in rows if (r["n"], r["nu"], r["threads"]) == (n, nu, 1)]
+        if one_t:  # each phase's share of the 1-thread loop
+            phases[(n, nu)]["share_1_thread"] = {k: bc.median(r[f"t_{k}"] / r["wall_s"] for r in one_t) for k in PHASES
+                                                 if f"t_{k}" in one_t[0]}
+    vcpu = None
+    reps = sorted({r["rep"] for r in probes})
+    slow_over_fast = []
+    for rep in reps:
+        sp = {r["probe_cpu"]: r["particle_steps_per_s"] for r in probes if r["rep"] == rep}
+        if len(sp) == 2:
+            slow_over_fast.append(min(sp.values()) / max(sp.values()))
+    if slow_over_fast:
+        vcpu = {"cpu0_particle_steps_per_s": bc.median(r["particle_steps_per_s"] for r in probes if r["probe_cpu"] == 0),
+                "cpu1_particle_steps_per_s": bc.median(r["particle_steps_per_s"] for r in probes if r["probe_cpu"] == 1),
+                "slow_over_fast": slow_over_fast, "even_split_ceiling": 2.0 * bc.median(slow_over_fast)}
     one_t = sorted((m for m in med.values() if m["threads"] == 1), key=lambda m: m["n"])
     nus_at = {}
     for m in one_t:
@@ -89,6 +144,8 @@ def summarise(rows: list[dict]) -> dict:
     slope = float(np.polyfit([m["n"] for m in n_scan], [m["max_rss_kb"] * 1024.0 for m in n_scan], 1)[0]) if len(n_scan) > 1 else float("nan")
     return {"medians": list(med.values()),
             "threads_2_over_1": [{"n": n, "nu": nu, "ratio": v} for (n, nu), v in ratios.items()],
+            "phase_1_over_2_threads": [{"n": n, "nu": nu} | v for (n, nu), v in phases.items()],
+            "vcpu_probe": vcpu,
             "memory": {"baseline_n": base["n"], "baseline_rss_kb": base["max_rss_kb"], "per_n": mem,
                        "fit_bytes_per_particle": slope, "nu": base["nu"]}}
 

@@ -208,6 +208,11 @@ def analyse(args, res: dict, failures: dict, load_start, budget) -> dict:
         s["threads_2_over_1_note"] = (f"median of per-repetition ratios of particle-steps/s, nu = {p['n_nu']:g}, "
                                       "particles.order = layers, OMP_WAIT_POLICY=PASSIVE for 2 threads; null = N not in this mode's scan")
         s["memory_bytes_per_particle"] = cs["memory"]["fit_bytes_per_particle"]
+        s["threads_even_split_ceiling"] = (cs["vcpu_probe"] or {}).get("even_split_ceiling")
+        s["threads_even_split_ceiling_note"] = (
+            "2 x (slower / faster) of the same 1-thread run pinned to CPU 0 and to CPU 1, median over repetitions: "
+            "the most a fixed even split of the work can gain on these two vCPUs over a 1-thread run on the faster one "
+            "(cost_scaling.py)")
     if "kernel_variants" in res:
         kv = res["kernel_variants"]
         bc.write_csv(out / "kernel_variants.csv", kv["kernel_rows"] + kv["measure_rows"])
@@ -275,6 +280,20 @@ def write_readme(path: Path, s: dict, budget, quick: bool) -> None:
         L += ["## Cost growth (cost_scaling.png, cost_scaling.csv, cost_scaling_summary.json)", "",
               f"threads 2/1 (particle-steps/s): N = 1000: {_f(s['threads_2_over_1'].get('1000'))}, N = 10000: "
               f"{_f(s['threads_2_over_1'].get('10000'))} ({s['threads_2_over_1_note']}).",
+              f"Ceiling of that ratio on this machine during the run: {_f(s['threads_even_split_ceiling'])} "
+              f"({s['threads_even_split_ceiling_note']}; CPU 0 "
+              f"{_f((cs['vcpu_probe'] or {}).get('cpu0_particle_steps_per_s'))}, CPU 1 "
+              f"{_f((cs['vcpu_probe'] or {}).get('cpu1_particle_steps_per_s'))} particle-steps/s).", "",
+              "Per phase (`bagnold run --timing`), 1-thread time over 2-thread time, and the phase's share of the "
+              "1-thread loop:", "",
+              "| N | ν | integrate | neighbour build | neighbour prune | forces | checks and samples |",
+              "|---|---|---|---|---|---|---|"]
+        for r in sorted(cs["phase_1_over_2_threads"], key=lambda r: (r["nu"], r["n"])):
+            share = r.get("share_1_thread", {})
+            L.append(f"| {r['n']} | {r['nu']:g} | " + " | ".join(
+                f"{_f(r.get(k), '.2f')} ({_f(share.get(k), '.0%')})"
+                for k in ("integrate", "neighbour_build", "neighbour_prune", "forces", "checks_and_samples")) + " |")
+        L += ["",
               f"Memory: {_f(s['memory_bytes_per_particle'])} bytes per particle (slope of max RSS against N); baseline "
               f"RSS {cs['memory']['baseline_rss_kb'] / 1024:.1f} MiB at N = {cs['memory']['baseline_n']}.", "",
               "| N | ν | threads | particle-steps/s | max RSS MiB | start-up s | reps |", "|---|---|---|---|---|---|---|"]

@@ -98,6 +98,11 @@ def test_quick_report_writes_every_section(tmp_path, bagnold_exe):
     assert any(r["is_default"] for r in s["pareto"])
     assert set(s["error_per_second"]) == {"bagnold", "lammps"}
     assert set(s["threads_2_over_1"]) == {"1000", "10000"}
+    # the vCPU probe (both CPUs, every repetition) and the per-phase thread ratios
+    probe = s["cost_scaling"]["vcpu_probe"]
+    assert probe is None or (0 < s["threads_even_split_ceiling"] <= 2.0 and probe["slow_over_fast"])
+    phases = s["cost_scaling"]["phase_1_over_2_threads"]
+    assert phases and all(r["forces"] > 0 and 0 < r["share_1_thread"]["integrate"] < 1 for r in phases)
     assert s["stable_dt_over_tc"] is None and s["stable_dt_over_tc_note"]
     assert s["machine"]["load_average_start"]
     for stem in ("pareto", "rigid_limit", "cost_scaling", "kernel_variants"):
@@ -105,3 +110,4 @@ def test_quick_report_writes_every_section(tmp_path, bagnold_exe):
         assert (tmp_path / f"{stem}.csv").exists() or (tmp_path / f"{stem}_summary.json").exists()
     readme = (tmp_path / "README.md").read_text()
     assert "Time budget" in readme and "QUICK" in readme
+    assert "Per phase (`bagnold run --timing`)" in readme
