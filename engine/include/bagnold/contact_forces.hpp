@@ -50,6 +50,49 @@ struct StoredVelocity {
   BAGNOLD_FORCE_INLINE AngVec<D> w(const Particles<D>& p, std::size_t i) const { return p.w[i]; }
 };
 
+/// Where a thread's pair forces and torques go. DirectSink: into the particles' arrays (one
+/// thread). RoutedSink: slots [lo, lo + width) (the thread's own) into the particles' arrays, all
+/// others into the thread's buffers, each such slot noted in `touched` (repeats allowed).
+template <int D>
+struct DirectSink {
+  Vec<D>* f;
+  AngVec<D>* tau;
+  BAGNOLD_FORCE_INLINE void add(std::size_t k, const Vec<D>& force) { f[k] += force; }
+  BAGNOLD_FORCE_INLINE void subtract(std::size_t k, const Vec<D>& force) { f[k] -= force; }
+  BAGNOLD_FORCE_INLINE void subtract_torque(std::size_t k, const AngVec<D>& torque) { tau[k] -= torque; }
+};
+
+template <int D>
+struct RoutedSink {
+  Vec<D>* f;
+  AngVec<D>* tau;
+  Vec<D>* f_buf;
+  AngVec<D>* tau_buf;
+  std::size_t lo, width;
+  std::uint32_t* touched;
+  std::size_t n_touched = 0;
+  BAGNOLD_FORCE_INLINE bool own(std::size_t k) const { return k - lo < width; }  // unsigned: one compare
+  BAGNOLD_FORCE_INLINE void add(std::size_t k, const Vec<D>& force) {
+    if (own(k)) {
+      f[k] += force;
+    } else {
+      f_buf[k] += force;
+      touched[n_touched++] = static_cast<std::uint32_t>(k);
+    }
+  }
+  BAGNOLD_FORCE_INLINE void subtract(std::size_t k, const Vec<D>& force) {
+    if (own(k)) {
+      f[k] -= force;
+    } else {
+      f_buf[k] -= force;
+      touched[n_touched++] = static_cast<std::uint32_t>(k);
+    }
+  }
+  BAGNOLD_FORCE_INLINE void subtract_torque(std::size_t k, const AngVec<D>& torque) {
+    (own(k) ? tau : tau_buf)[k] -= torque;
+  }
+};
+
 template <int D, class Normal, class Tangential>
 class ContactForces {
  public:
@@ -137,51 +180,57 @@ class ContactForces {
     AngVec<D>* tau = kTorque ? p.tau.data() : nullptr;
     if (threads <= 1) {  // inline, outside the OpenMP runtime (parallel.hpp says why)
       if (!Zeroed) clear(p.f.data(), tau, 0, n);
-      pairs_in<Measure>(p, box, nl, dt, 0, nl.n_active(), p.f.data(), tau, tally, vel);
+      DirectSink<D> sink{p.f.data(), tau};
+      pairs_in<Measure>(p, box, nl, dt, 0, nl.n_active(), sink, tally, vel);
       wall_rows<Measure>(p, dt, 0, n, tally, vel);
       return;
     }
-    ensure_buffers(n, threads);
+    ensure_buffers(n, threads, nl.n_active());
     std::vector<ContactTally<D>> tallies(Measure ? threads : 0);
-    touch_lo_.assign(static_cast<std::size_t>(threads), n);
 #pragma omp parallel num_threads(threads)
     {
       const int team = omp_get_num_threads(), t = omp_get_thread_num();
       // Pairs in equal contiguous blocks (not rows: in a half list of randomly ordered slots the
-      // first half of the rows holds three quarters of the pairs); a pair (i, j) writes to i and j,
-      // so each thread sums into its own buffer and the buffers are added in thread order below.
+      // first half of the rows holds three quarters of the pairs). Rows are ascending and
+      // partners lie above their owner, so the owners of block t start at own_lo[t]: a thread
+      // owns the slots from there to the next block's first owner, writes its pairs' forces on
+      // them straight into p.f, and the rest into its buffer (with particles.order = "layers" the
+      // rest is a thin band: pairs across the split and across the periodic y face). After the
+      // barrier each thread adds, on its own slots, the other threads' buffered contributions in
+      // thread order: a sum fixed by the thread count. (Before, thread 1 buffered everything and
+      // then added half the box's slots alone: 0.15 s of a 1.5 s forces phase, N = 10 000.)
       const std::size_t n_pairs = nl.n_active();
       const std::size_t m_lo = block_begin(n_pairs, team, t), m_hi = block_begin(n_pairs, team, t + 1);
-      // Rows are ascending and partners lie above their owner, so a thread writes no slot below
-      // the owner of its first pair: only [touch_lo, n) of its buffer is added (with
-      // particles.order = "layers", the slots of the upper part of the box).
-      const std::size_t touch_lo = m_lo < m_hi ? nl.owner[nl.active[m_lo]] : n;
-      touch_lo_[t] = touch_lo;
-      // Thread 0 adds into p.f itself; the others into their buffers, which are all zero here:
-      // the sum below zeroes what it reads, so no pass clears them and no barrier is needed
-      // before the pairs (a clear pass and a barrier were ~5 us of a 2-thread step at N = 10 000).
-      Vec<D>* f = t == 0 ? p.f.data() : force_buf_[t].data();
-      AngVec<D>* my_tau = nullptr;
-      if constexpr (kTorque) my_tau = t == 0 ? p.tau.data() : torque_buf_[t].data();
-      if (t == 0 && !Zeroed) clear(f, my_tau, 0, n);
+      const auto first_owner = [&](int s) -> std::size_t {
+        if (s == 0) return 0;
+        const std::size_t m = block_begin(n_pairs, team, s);
+        return m < n_pairs ? nl.owner[nl.active[m]] : n;
+      };
+      const std::size_t lo = first_owner(t), hi = t + 1 < team ? first_owner(t + 1) : n;
+      if (t == 0 && !Zeroed) clear(p.f.data(), kTorque ? p.tau.data() : nullptr, 0, n);
+      RoutedSink<D> sink{p.f.data(), kTorque ? p.tau.data() : nullptr, force_buf_[t].data(),
+                         kTorque ? torque_buf_[t].data() : nullptr, lo, hi - lo, touched_[t].data()};
       ContactTally<D>* my_tally = Measure ? &tallies[t] : nullptr;
-      pairs_in<Measure>(p, box, nl, dt, m_lo, m_hi, f, my_tau, my_tally, vel);
+      if (!Zeroed) {
+#pragma omp barrier  // p.f cleared before any thread adds to it
+      }
+      pairs_in<Measure>(p, box, nl, dt, m_lo, m_hi, sink, my_tally, vel);
+      n_touched_[t] = sink.n_touched;
 #pragma omp barrier
-      // by slot block: the buffer a thread adds is mostly its own, still in its cache (an even
-      // split of [lowest touch_lo, n) instead moved the buffers between cores and made the
-      // step slower: forces phase 0.39 s against 0.31 s, N = 10 000, layers, strain 2)
-      const std::size_t lo = block_begin(n, team, t), hi = block_begin(n, team, t + 1);
-      for (int s = 1; s < team; ++s) {  // buffer by buffer: each slot still adds them in thread order
+      for (int s = 0; s < team; ++s) {
+        if (s == t) continue;
         Vec<D>* const fs = force_buf_[s].data();
-        for (std::size_t i = std::max(lo, touch_lo_[s]); i < hi; ++i) {
-          p.f[i] += fs[i];
-          fs[i].setZero();
-        }
-        if constexpr (kTorque) {
-          AngVec<D>* const ts = torque_buf_[s].data();
-          for (std::size_t i = std::max(lo, touch_lo_[s]); i < hi; ++i) {
-            p.tau[i] += ts[i];
-            ts[i].setZero();
+        AngVec<D>* const ts = kTorque ? torque_buf_[s].data() : nullptr;
+        const std::uint32_t* const touched = touched_[s].data();
+        for (std::size_t q = 0; q < n_touched_[s]; ++q) {
+          const std::size_t k = touched[q];
+          if (k - lo >= hi - lo) continue;  // another thread's slot
+          // a slot noted twice adds zero the second time: the buffer is zeroed as it is read
+          p.f[k] += fs[k];
+          fs[k].setZero();
+          if constexpr (kTorque) {
+            p.tau[k] += ts[k];
+            ts[k].setZero();
           }
         }
       }
@@ -202,7 +251,7 @@ class ContactForces {
       p.f[i].setZero();
       if constexpr (kTorque) p.tau[i].setZero();
     }
-    AngVec<D>* tau = kTorque ? p.tau.data() : nullptr;
+    DirectSink<D> sink{p.f.data(), kTorque ? p.tau.data() : nullptr};
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = i + 1; j < n; ++j) {
         if (p.fixed[i] && p.fixed[j]) continue;
@@ -211,7 +260,7 @@ class ContactForces {
         const double reach = p.radius[i] + p.radius[j];
         if (img.r2 >= reach * reach) continue;
         pair<false>(normal_, tangential_, StoredVelocity<D>{}, p, img, reach, i, j, dt, kHistory ? &h : nullptr,
-                    p.f.data(), tau, nullptr);
+                    sink, nullptr);
       }
     }
   }
@@ -236,10 +285,11 @@ class ContactForces {
     }
   }
 
-  template <bool Measure, class Velocity>
+  template <bool Measure, class Velocity, class Sink>
   void pairs_in(const Particles<D>& p, const Box<D>& box, const NeighbourList<D>& nl, double dt,
-                std::size_t m_lo, std::size_t m_hi, Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally,
+                std::size_t m_lo, std::size_t m_hi, Sink& sink_out, ContactTally<D>* tally,
                 const Velocity velocity) {
+    Sink sink = sink_out;  // a local copy, held in registers (see below); written back at the end
     // Private copies of the box and the laws: the loop stores doubles (forces) through pointers,
     // and any double the compiler cannot prove private (a member, a referenced object) would be
     // reloaded after every store.
@@ -267,8 +317,9 @@ class ContactForces {
         if constexpr (kHistory) *h = PairHistory{};
         continue;
       }
-      pair<Measure>(normal, tangential, velocity, p, img, reach, i, j, dt, h, f, tau, tally);
+      pair<Measure>(normal, tangential, velocity, p, img, reach, i, j, dt, h, sink, tally);
     }
+    sink_out = sink;
   }
 
   template <bool Measure, class Velocity>
@@ -285,11 +336,11 @@ class ContactForces {
     }
   }
 
-  template <bool Measure, class Velocity>
+  template <bool Measure, class Velocity, class Sink>
   BAGNOLD_FORCE_INLINE static void pair(const Normal& normal_law, const Tangential& tangential_law,
                                         const Velocity& vel, const Particles<D>& p, const PairImage<D>& img,
                                         double reach, std::size_t i, std::size_t j, double dt, PairHistory* h,
-                                        Vec<D>* f, AngVec<D>* tau, ContactTally<D>* tally) {
+                                        Sink& sink, ContactTally<D>* tally) {
     // a touching pair: img.r2 < reach^2 with reach = r_i + r_j (the callers test it)
     const double dist = std::sqrt(img.r2);
     ContactKinematics<D> c;
@@ -323,11 +374,11 @@ class ContactForces {
       const Vec<D> ft = tangential_law.force(c, fn, kHistory ? h->tangential : dummy_t);
       force += ft;
       const AngVec<D> n_x_ft = cross<D>(c.n, ft);
-      tau[i] -= a_i * n_x_ft;
-      tau[j] -= a_j * n_x_ft;
+      sink.subtract_torque(i, a_i * n_x_ft);
+      sink.subtract_torque(j, a_j * n_x_ft);
     }
-    f[i] += force;
-    f[j] -= force;
+    sink.add(i, force);
+    sink.subtract(j, force);
     if constexpr (Measure) {
       tally->contact_stress_sum += img.dr * force.transpose();
       ++tally->contacts;
@@ -371,15 +422,19 @@ class ContactForces {
     }
   }
 
-  // the per-thread buffers, zero on allocation and after every compute
-  void ensure_buffers(std::size_t n, int n_threads) {
-    if (static_cast<int>(force_buf_.size()) != n_threads || (n_threads > 1 && force_buf_[1].size() != n)) {
-      force_buf_.assign(n_threads, {});
-      torque_buf_.assign(n_threads, {});
-      for (int t = 1; t < n_threads; ++t) {
-        force_buf_[t].assign(n, Vec<D>::Zero());
-        if constexpr (kTorque) torque_buf_[t].assign(n, AngVec<D>::Zero());
-      }
+  // the per-thread buffers (zero on allocation and after every compute) and lists of the slots
+  // each thread wrote to its buffer (at most two per pair of its block; sized for all pairs, as
+  // the runtime may give fewer threads than asked)
+  void ensure_buffers(std::size_t n, int n_threads, std::size_t n_pairs) {
+    if (static_cast<int>(force_buf_.size()) != n_threads || force_buf_[0].size() != n) {
+      force_buf_.assign(n_threads, std::vector<Vec<D>>(n, Vec<D>::Zero()));
+      torque_buf_.assign(n_threads, kTorque ? std::vector<AngVec<D>>(n, AngVec<D>::Zero()) : std::vector<AngVec<D>>{});
+      touched_.assign(n_threads, {});
+      n_touched_.assign(n_threads, 0);
+    }
+    const std::size_t most = 2 * n_pairs + 2;
+    for (auto& t : touched_) {
+      if (t.size() < most) t.resize(most);
     }
   }
 
@@ -388,9 +443,10 @@ class ContactForces {
   std::vector<PairHistory> history_;
   std::vector<PairHistory> wall_history_;
   std::vector<PlaneWall<D>> walls_;
-  std::vector<std::size_t> touch_lo_;  ///< per thread: the lowest slot its pairs write
-  std::vector<std::vector<Vec<D>>> force_buf_;
+  std::vector<std::vector<Vec<D>>> force_buf_;  ///< per thread: forces on slots it does not own
   std::vector<std::vector<AngVec<D>>> torque_buf_;
+  std::vector<std::vector<std::uint32_t>> touched_;  ///< per thread: the slots of its buffer written
+  std::vector<std::size_t> n_touched_;
 };
 
 }  // namespace bagnold
