@@ -21,7 +21,7 @@
 //
 // Cells across a Lees-Edwards face: the image row is displaced by the current offset, so the x
 // range of neighbour cells is shifted and widened from 3 to 4 columns there. Each stencil entry is
-// a cell together with the periodic image it is seen through (a PairShift), so a candidate pair
+// a run of cells adjacent in x together with the periodic image it is seen through (a PairShift), so a candidate pair
 // needs no nearest-image search (the rounding in Box::nearest_shift was the build's top cost,
 // perf), and a listed pair takes its entry's image: the nearest one, since the pair is closer
 // than the cutoff, less than half a box side. In a small box (fewer than 3 cells a side) one cell
@@ -118,8 +118,8 @@ class NeighbourList {
     for (int cell = 0; cell < n_cells_total_; ++cell) {
       std::size_t cand = 0;
       for (int e = 0; e < stencil_count_[cell]; ++e) {
-        const int cc = stencil_cells_[kMaxStencil * cell + e];
-        cand += cell_start_[cc + 1] - cell_start_[cc];
+        const int e_at = kMaxStencil * cell + e;
+        cand += cell_start_[stencil_last_[e_at] + 1] - cell_start_[stencil_cells_[e_at]];
       }
       most_candidates = std::max(most_candidates, cand);
     }
@@ -308,6 +308,18 @@ class NeighbourList {
     cell_particles_.assign(n, 0);
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    // What the candidate loop reads of each particle, in cell order: a cell's candidates (and
+    // the x-neighbouring cells') are then contiguous in memory, not scattered over the slots
+    // (the candidates' x loads were the build's top cost at N = 10 000, where x spills L1).
+    cell_x_.resize(n);
+    cell_reach_.resize(n);
+    cell_fixed_.resize(n);
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::uint32_t j = cell_particles_[c];
+      cell_x_[c] = p.x[j];
+      cell_reach_[c] = p.radius[j];
+      cell_fixed_[c] = p.fixed[j];
+    }
   }
 
   /// Rows [lo, hi) of the list, appended to out_partner and out_shift; each row's length goes to
@@ -327,19 +339,32 @@ class NeighbourList {
     const std::uint8_t* const fixed = p.fixed.data();
     std::uint32_t* const row_j = sc.row_partner.data();
     PairShift<D>* const row_s = sc.row_shift.data();
+    // local copies of the members' data pointers: the one-byte shift stores may alias anything,
+    // so members would be reloaded after each of them
+    const std::uint32_t* const cell_start = cell_start_.data();
+    const std::uint32_t* const cell_particles = cell_particles_.data();
+    const Vec<D>* const cell_x = cell_x_.data();
+    const double* const cell_reach = cell_reach_.data();
+    const std::uint8_t* const cell_fixed = cell_fixed_.data();
+    const int* const stencil_cells = stencil_cells_.data();
+    const int* const stencil_last = stencil_last_.data();
+    const PairShift<D>* const stencil_shifts = stencil_shifts_.data();
+    const std::uint8_t* const stencil_count = stencil_count_.data();
+    const int* const cell_of = cell_of_.data();
     for (std::size_t i = lo; i < hi; ++i) {
-      const int cell = cell_of_[i];
+      const int cell = cell_of[i];
       const Vec<D> xi = x[i];
       const double ri = radius[i] + skin_;
       const std::uint8_t fixed_i = fixed[i];
       std::size_t m = 0;
-      for (int e = 0; e < stencil_count_[cell]; ++e) {
-        const int cc = stencil_cells_[kMaxStencil * cell + e];
-        const PairShift<D> image = stencil_shifts_[kMaxStencil * cell + e];
-        for (std::uint32_t c = cell_start_[cc]; c < cell_start_[cc + 1]; ++c) {
-          const std::uint32_t j = cell_particles_[c];
-          const double reach = ri + radius[j];
-          const bool keep = (j > i) & !(fixed_i & fixed[j]) & (b.image_shifted(xi, x[j], image).r2 < reach * reach);
+      for (int e = 0; e < stencil_count[cell]; ++e) {
+        const int e_at = kMaxStencil * cell + e;
+        const PairShift<D> image = stencil_shifts[e_at];
+        const std::uint32_t c_end = cell_start[stencil_last[e_at] + 1];
+        for (std::uint32_t c = cell_start[stencil_cells[e_at]]; c < c_end; ++c) {
+          const std::uint32_t j = cell_particles[c];
+          const double reach = ri + cell_reach[c];
+          const bool keep = (j > i) & !(fixed_i & cell_fixed[c]) & (b.image_shifted(xi, cell_x[c], image).r2 < reach * reach);
           row_j[m] = j;
           row_s[m] = image;
           m += keep ? 1 : 0;
@@ -380,6 +405,7 @@ class NeighbourList {
                            stencil_cells_.size() == static_cast<std::size_t>(kMaxStencil) * n_cells_total_;
     if (!same_grid) {
       stencil_cells_.assign(static_cast<std::size_t>(kMaxStencil) * n_cells_total_, 0);
+      stencil_last_.assign(stencil_cells_.size(), 0);
       stencil_shifts_.assign(stencil_cells_.size(), PairShift<D>{});
       stencil_count_.assign(n_cells_total_, 0);
       stencil_grid_ = n_cells_;
@@ -427,9 +453,19 @@ class NeighbourList {
   /// unwrapped cell index lies beyond the grid.
   void stencil(int cell, const std::array<int, D>& c, const Box<D>& box) {
     int count = 0;
+    // cells adjacent in x (consecutive flat indices) seen through the same image merge into one
+    // entry, a contiguous run of candidates: 9 runs instead of 27 cells in the interior, and a
+    // third of the inner loops' exits, each a likely mispredicted branch
     const auto add = [&](const std::array<int, D>& nb, const PairShift<D>& image) {
-      stencil_cells_[kMaxStencil * cell + count] = flatten(nb);
-      stencil_shifts_[kMaxStencil * cell + count] = image;
+      const int flat = flatten(nb);
+      const int prev = kMaxStencil * cell + count - 1;
+      if (count > 0 && stencil_last_[prev] + 1 == flat && same_shift(stencil_shifts_[prev], image)) {
+        stencil_last_[prev] = flat;
+        return;
+      }
+      stencil_cells_[prev + 1] = flat;
+      stencil_last_[prev + 1] = flat;
+      stencil_shifts_[prev + 1] = image;
       ++count;
     };
     const auto wrap = [](int unwrapped, int n_cells, int& wrapped) {
@@ -454,32 +490,42 @@ class NeighbourList {
         x_lo = static_cast<int>(std::floor(c[0] - 2 - shift_cells)) + 1;
         x_hi = static_cast<int>(std::ceil(c[0] + 2 - shift_cells)) - 1;
       }
-      for (int cx = x_lo; cx <= x_hi; ++cx) {
-        image.n[0] = 0;
-        int wx = cx;
-        if (wx < 0 || wx >= n_cells_[0]) {
-          if (!box.periodic(0)) continue;
-          image.n[0] = wrap(cx, n_cells_[0], wx);
-        }
-        nb[0] = wx;
-        nb[1] = cy;
-        if constexpr (D == 3) {
-          for (int dz = -1; dz <= 1; ++dz) {
-            int cz = c[2] + dz;
-            image.n[2] = 0;
-            if (cz < 0 || cz >= n_cells_[2]) {
-              if (!box.periodic(2)) continue;
-              image.n[2] = wrap(cz, n_cells_[2], cz);
-            }
-            nb[2] = cz;
-            add(nb, image);
+      nb[1] = cy;
+      const auto row_along_x = [&]() {  // the cells x_lo..x_hi of layer nb[2] (3-d) of row cy
+        for (int cx = x_lo; cx <= x_hi; ++cx) {
+          image.n[0] = 0;
+          int wx = cx;
+          if (wx < 0 || wx >= n_cells_[0]) {
+            if (!box.periodic(0)) continue;
+            image.n[0] = wrap(cx, n_cells_[0], wx);
           }
-        } else {
+          nb[0] = wx;
           add(nb, image);
         }
+      };
+      if constexpr (D == 3) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          int cz = c[2] + dz;
+          image.n[2] = 0;
+          if (cz < 0 || cz >= n_cells_[2]) {
+            if (!box.periodic(2)) continue;
+            image.n[2] = wrap(cz, n_cells_[2], cz);
+          }
+          nb[2] = cz;
+          row_along_x();
+        }
+      } else {
+        row_along_x();
       }
     }
     stencil_count_[cell] = static_cast<std::uint8_t>(count);
+  }
+
+  static bool same_shift(const PairShift<D>& a, const PairShift<D>& b) {
+    for (int d = 0; d < D; ++d) {
+      if (a.n[d] != b.n[d]) return false;
+    }
+    return true;
   }
 
   // The pairs in which each particle is the partner j, as compressed rows (a counting sort).
@@ -499,10 +545,14 @@ class NeighbourList {
   Vec<D> cell_width_ = Vec<D>::Ones();
   int n_cells_total_ = 0;
   std::vector<std::uint32_t> cell_start_, cell_particles_;
+  std::vector<Vec<D>> cell_x_;                ///< x of cell_particles_[c] (bin says why)
+  std::vector<double> cell_reach_;            ///< radius of cell_particles_[c]
+  std::vector<std::uint8_t> cell_fixed_;      ///< fixed flag of cell_particles_[c]
   std::vector<int> cell_of_;                 ///< cell of each particle slot
   // at most 3 rows (y) x 4 columns (x, across a Lees-Edwards face) x 3 layers (z) per stencil
   static constexpr int kMaxStencil = D == 3 ? 36 : 12;
-  std::vector<int> stencil_cells_;            ///< kMaxStencil slots per cell
+  std::vector<int> stencil_cells_;            ///< kMaxStencil slots per cell: first cell of a run
+  std::vector<int> stencil_last_;             ///< last cell of each run (consecutive in x)
   std::vector<PairShift<D>> stencil_shifts_;  ///< the image each stencil entry is seen through
   std::vector<std::uint8_t> stencil_count_;   ///< used slots per cell
   std::array<int, D> stencil_grid_{};         ///< the grid the stencils were made for
