@@ -100,7 +100,7 @@ def dt_of(doc: dict) -> float:
 
 
 def run_scene(workdir: Path, doc: dict, threads: int = 1, out_h5: bool = False, env_extra: dict | None = None,
-              wrapper: list[str] = (), args: list[str] = ()) -> dict:
+              wrapper: list[str] = (), args: list[str] = (), passive: bool = True) -> dict:
     """`bagnold run` on `doc`; returns the summary plus proc_wall_s and max_rss_kb of the child.
 
     Max RSS comes from /usr/bin/time (GNU time, %M) around the engine: the rusage of a child
@@ -118,7 +118,9 @@ def run_scene(workdir: Path, doc: dict, threads: int = 1, out_h5: bool = False, 
     if out_h5:
         cmd += ["--out", "state.h5"]
     cmd += list(args)
-    env = dict(os.environ) | (PASSIVE if threads > 1 else {}) | (env_extra or {})
+    env = dict(os.environ) | (PASSIVE if threads > 1 and passive else {}) | (env_extra or {})
+    if not passive:
+        env.pop("OMP_WAIT_POLICY", None)  # libgomp's default: spin a while, then sleep
     t0 = time.perf_counter()
     with open(workdir / "stderr.txt", "w") as err:
         proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.DEVNULL, stderr=err, env=env)
