@@ -192,8 +192,9 @@ class ContactForces {
       const int team = omp_get_num_threads(), t = omp_get_thread_num();
       // Pairs in equal contiguous blocks (not rows: in a half list of randomly ordered slots the
       // first half of the rows holds three quarters of the pairs). Rows are ascending and
-      // partners lie above their owner, so the owners of block t start at own_lo[t]: a thread
-      // owns the slots from there to the next block's first owner, writes its pairs' forces on
+      // partners lie above their owner, so the slots of block t's pairs start at its first
+      // owner: a thread owns the slots from there to the next block's first owner (thread 0 from
+      // slot 0, the last thread to slot n - 1), writes its pairs' forces on
       // them straight into p.f, and the rest into its buffer (with particles.order = "layers" the
       // rest is a thin band: pairs across the split and across the periodic y face). After the
       // barrier each thread adds, on its own slots, the other threads' buffered contributions in

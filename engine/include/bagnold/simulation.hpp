@@ -8,7 +8,8 @@
 //   3. neighbours   the step's largest flow-relative speed, for the skin rule
 //   4. predict      f(t), tau(t) kept for v* = v_half + dt/2 a(t), the velocity the contact
 //                   loop sees (computed there, per touching pair); f, tau cleared
-//                   (1-4: kick_drift_predict, two loops over the particles and a buffer swap)
+//                   (1-4: kick_drift_predict: a pass over the flat x, v, f arrays, one over
+//                   the particles, a buffer swap)
 //   5. box advance  the Lees-Edwards offset moves by gamma_dot L_y dt; rebuild the list if the
 //                   skin rule says so (history is carried over), else refresh the pairs' stored
 //                   images if the offset wrapped and prune the list if its rule says so
@@ -242,8 +243,8 @@ class Simulation {
   void set_timing(StepTiming* timing) { timing_ = timing; }
 
  private:
-  // Steps 1-4 of the header in two loops over the particles (five passes before: 25 % of a
-  // 1000-sphere run's instructions; drift_slots says why two):
+  // Steps 1-4 of the header in drift_slots (five passes before: 25 % of a
+  // 1000-sphere run's instructions; drift_slots says how it is split):
   //   v_half = v + dt/2 a(t) (completing the last step's kick first if CompleteKick),
   //   x += v_half dt (wrapped only if it left the box), max |v_half - u(y)| for the skin rule;
   //   p.v holds v_half until the correction.
@@ -359,7 +360,7 @@ class Simulation {
     const double* f;
     double* w = nullptr;
     const double* tau = nullptr;
-    const double* inv_m_of;          ///< per component: 1/m, 0 if fixed (KickTables)
+    const double* inv_m_of;          ///< per component: 1/m, 0 if fixed (refresh_kick_tables)
     const double* g_of = nullptr;    ///< per component: g, 0 if fixed; nullptr without gravity
     const double* inv_inertia = nullptr;
     const std::uint8_t* fixed;
@@ -428,7 +429,7 @@ class Simulation {
   // Kick and drift of slots [lo, hi) over the flat arrays, two doubles per vector operation
   // (GCC/Clang vector extensions: SSE2 on the x86-64 baseline), blocks of whole particles and
   // whole vectors; returns whether every new position is inside the box faces (from the block's
-  // smallest and largest coordinates). The per-component tables (KickTables) give each double
+  // smallest and largest coordinates). The per-component tables (refresh_kick_tables) give each double
   // its particle's 1/m and g, both 0 for a fixed particle, so the arithmetic is that of the
   // per-particle form exactly: a = f/m + g for a free particle, a = +0 for a fixed one.
   template <bool CompleteKick, bool Gravity>
