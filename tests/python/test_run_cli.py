@@ -89,17 +89,18 @@ def test_same_seed_gives_bit_identical_time_series(bagnold_exe, scene, tmp_path)
 
 def test_timing_breaks_the_wall_time_into_phases_and_changes_no_result(bagnold_exe, scene, tmp_path):
     plain, timed = tmp_path / "plain.json", tmp_path / "timed.json"
-    assert run(bagnold_exe, scene, "--summary", plain).returncode == 0
-    r = run(bagnold_exe, scene, "--summary", timed, "--timing")
+    longer = ("--set", "run.strain=10")  # ~40 ms of loop: a scheduler hiccup is a small part of it
+    assert run(bagnold_exe, scene, "--summary", plain, *longer).returncode == 0
+    r = run(bagnold_exe, scene, "--summary", timed, "--timing", *longer)
     assert r.returncode == 0, r.stderr
     p, t = json.loads(plain.read_text()), json.loads(timed.read_text())
     assert "timing_s" not in p
     phases = t["timing_s"]
     assert set(phases) == {"integrate", "neighbour_build", "neighbour_prune", "forces", "checks_and_samples", "other"}
     assert all(phases[k] > 0 for k in phases if k != "other")
-    # the phases and the untimed rest add up to the loop's wall time
-    assert sum(phases.values()) == pytest.approx(t["wall_s"], rel=1e-9)
-    assert 0 <= phases["other"] < 0.5 * t["wall_s"]
+    # the timed phases cover the loop: what is left (the loop's own bookkeeping) was 4-5 % of it
+    # here, and leaving the forces phase (~12 %) untimed would push it above the bound
+    assert 0 <= phases["other"] < 0.15 * t["wall_s"]
     assert t["steady"] == p["steady"]
 
 
