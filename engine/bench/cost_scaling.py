@@ -62,7 +62,7 @@ def run(work: Path, quick: bool, log=print) -> list[dict]:
     p = plan(quick)
     rows = []
     for rep, (n, nu), t in itertools.product(range(p["reps"]), configs(p), p["threads"]):
-        if (n, nu) == configs(p)[0] and t == p["threads"][0]:
+        if (n, nu, t) == (*configs(p)[0], p["threads"][0]):  # each repetition starts with the probe
             rows += vcpu_probe(work, p, rep, log)
         probe = bc.scene(nu, n, p["k_star"], p["spc"], 1.0, 0.0, p["every"])
         timed = max(100, int(p["particle_steps"] / n))
@@ -90,6 +90,8 @@ def vcpu_probe(work: Path, p: dict, rep: int, log=print) -> list[dict]:
         return []
     n = 1000
     probe = bc.scene(p["n_nu"], n, p["k_star"], p["spc"], 1.0, 0.0, p["every"])
+    # a quarter of a scan run's particle-steps (~0.3 s of loop in the full plan): long enough for a
+    # stable rate, short enough that both CPUs are measured within the same second or two
     strain = max(100, int(p["particle_steps"] / n / 4)) * bc.dt_of(probe)
     doc = bc.scene(p["n_nu"], n, p["k_star"], p["spc"], strain, 0.2 * strain, p["every"], order="layers")
     out = []

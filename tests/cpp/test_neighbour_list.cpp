@@ -69,8 +69,7 @@ TEST_P(FastVersusAllPairs, SameForcesOnRandomDenseConfiguration) {
   // Each pair's image comes from its stencil entry: it must be the nearest image.
   int wrong_images = 0;
   for (std::size_t k = 0; k < nl.n_pairs(); ++k) {
-    const PairShift<3> want = box.nearest_shift(p.x[nl.owner[k]], p.x[nl.partner[k]]);
-    for (int d = 0; d < 3; ++d) wrong_images += want.n[d] != nl.shift[k].n[d];
+    wrong_images += !(box.nearest_shift(p.x[nl.owner[k]], p.x[nl.partner[k]]) == nl.shift[k]);
   }
   EXPECT_EQ(wrong_images, 0);
 
@@ -83,10 +82,7 @@ TEST_P(FastVersusAllPairs, SameForcesOnRandomDenseConfiguration) {
     EXPECT_EQ(par.partner, nl.partner) << threads << " threads";
     EXPECT_EQ(par.owner, nl.owner) << threads << " threads";
     EXPECT_EQ(par.active, nl.active) << threads << " threads";
-    bool same_shifts = par.shift.size() == nl.shift.size();
-    for (std::size_t k = 0; same_shifts && k < nl.shift.size(); ++k)
-      for (int d = 0; d < 3; ++d) same_shifts = same_shifts && par.shift[k].n[d] == nl.shift[k].n[d];
-    EXPECT_TRUE(same_shifts) << threads << " threads";
+    EXPECT_TRUE(par.shift == nl.shift) << threads << " threads";
   }
 }
 

@@ -257,8 +257,7 @@ TEST(Simulation, StoredPairImagesStayTheNearestImageThroughWrapsAndOffsetWraps) 
     const auto& nl = sim.neighbours();
     const auto& p = sim.particles();
     for (std::size_t k = 0; k < nl.n_pairs(); ++k) {
-      const PairShift<3> want = sim.box().nearest_shift(p.x[nl.owner[k]], p.x[nl.partner[k]]);
-      for (int d = 0; d < 3; ++d) mismatches += want.n[d] != nl.shift[k].n[d];
+      mismatches += !(sim.box().nearest_shift(p.x[nl.owner[k]], p.x[nl.partner[k]]) == nl.shift[k]);
     }
   }
   EXPECT_EQ(mismatches, 0);

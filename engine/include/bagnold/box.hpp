@@ -49,6 +49,7 @@ struct PairImage {
 template <int D>
 struct PairShift {
   std::int8_t n[D] = {};
+  friend bool operator==(const PairShift&, const PairShift&) = default;
 };
 
 template <int D>

@@ -88,6 +88,7 @@ struct RoutedSink {
       touched[n_touched++] = static_cast<std::uint32_t>(k);
     }
   }
+  // not noted: a pair writes the force on every slot whose torque it writes (pair() below)
   BAGNOLD_FORCE_INLINE void subtract_torque(std::size_t k, const AngVec<D>& torque) {
     (own(k) ? tau : tau_buf)[k] -= torque;
   }

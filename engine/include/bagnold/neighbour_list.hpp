@@ -312,12 +312,12 @@ class NeighbourList {
     // the x-neighbouring cells') are then contiguous in memory, not scattered over the slots
     // (the candidates' x loads were the build's top cost at N = 10 000, where x spills L1).
     cell_x_.resize(n);
-    cell_reach_.resize(n);
+    cell_radius_.resize(n);
     cell_fixed_.resize(n);
     for (std::size_t c = 0; c < n; ++c) {
       const std::uint32_t j = cell_particles_[c];
       cell_x_[c] = p.x[j];
-      cell_reach_[c] = p.radius[j];
+      cell_radius_[c] = p.radius[j];
       cell_fixed_[c] = p.fixed[j];
     }
   }
@@ -344,7 +344,7 @@ class NeighbourList {
     const std::uint32_t* const cell_start = cell_start_.data();
     const std::uint32_t* const cell_particles = cell_particles_.data();
     const Vec<D>* const cell_x = cell_x_.data();
-    const double* const cell_reach = cell_reach_.data();
+    const double* const cell_radius = cell_radius_.data();
     const std::uint8_t* const cell_fixed = cell_fixed_.data();
     const int* const stencil_cells = stencil_cells_.data();
     const int* const stencil_last = stencil_last_.data();
@@ -363,7 +363,7 @@ class NeighbourList {
         const std::uint32_t c_end = cell_start[stencil_last[e_at] + 1];
         for (std::uint32_t c = cell_start[stencil_cells[e_at]]; c < c_end; ++c) {
           const std::uint32_t j = cell_particles[c];
-          const double reach = ri + cell_reach[c];
+          const double reach = ri + cell_radius[c];
           const bool keep = (j > i) & !(fixed_i & cell_fixed[c]) & (b.image_shifted(xi, cell_x[c], image).r2 < reach * reach);
           row_j[m] = j;
           row_s[m] = image;
@@ -459,7 +459,7 @@ class NeighbourList {
     const auto add = [&](const std::array<int, D>& nb, const PairShift<D>& image) {
       const int flat = flatten(nb);
       const int prev = kMaxStencil * cell + count - 1;
-      if (count > 0 && stencil_last_[prev] + 1 == flat && same_shift(stencil_shifts_[prev], image)) {
+      if (count > 0 && stencil_last_[prev] + 1 == flat && stencil_shifts_[prev] == image) {
         stencil_last_[prev] = flat;
         return;
       }
@@ -521,13 +521,6 @@ class NeighbourList {
     stencil_count_[cell] = static_cast<std::uint8_t>(count);
   }
 
-  static bool same_shift(const PairShift<D>& a, const PairShift<D>& b) {
-    for (int d = 0; d < D; ++d) {
-      if (a.n[d] != b.n[d]) return false;
-    }
-    return true;
-  }
-
   // The pairs in which each particle is the partner j, as compressed rows (a counting sort).
   void index_by_partner(std::size_t n) {
     by_partner_start_.assign(n + 1, 0);
@@ -546,7 +539,7 @@ class NeighbourList {
   int n_cells_total_ = 0;
   std::vector<std::uint32_t> cell_start_, cell_particles_;
   std::vector<Vec<D>> cell_x_;                ///< x of cell_particles_[c] (bin says why)
-  std::vector<double> cell_reach_;            ///< radius of cell_particles_[c]
+  std::vector<double> cell_radius_;           ///< radius of cell_particles_[c]
   std::vector<std::uint8_t> cell_fixed_;      ///< fixed flag of cell_particles_[c]
   std::vector<int> cell_of_;                 ///< cell of each particle slot
   // at most 3 rows (y) x 4 columns (x, across a Lees-Edwards face) x 3 layers (z) per stencil

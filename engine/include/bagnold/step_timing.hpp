@@ -1,8 +1,9 @@
 #pragma once
 // Wall time of the phases of a run's steps (`bagnold run --timing`), as LAMMPS's timing
 // breakdown at the end of a run: where the time goes, and how each phase scales with threads.
-// Off by default: a timed step reads the clock five times (~0.1 us, a few % of a 1000-sphere
-// step).
+// Off by default. A timed step reads the clock four times (and a check or sample twice more):
+// 6.54 against 6.48 us per step with and without it (1000 spheres, nu 0.3 smooth, pinned,
+// medians of 5 interleaved runs), ~1 %, within the run-to-run noise.
 #include <chrono>
 
 namespace bagnold {
