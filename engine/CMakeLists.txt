@@ -10,7 +10,7 @@ target_include_directories(bagnold_engine PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(bagnold_engine PUBLIC
-  Eigen3::Eigen HDF5::HDF5 GSL::gsl OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
+  Eigen3::Eigen HDF5::HDF5 GSL::gsl Threads::Threads tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
 # Eigen's SSE code for 3-vectors (a two-lane packet plus a scalar) slowed the hot loops: vectors
 # written lane by lane and reloaded as packets stall store forwarding. Measured at d2fef58 against
 # the same source built without this define (medians of 7 interleaved `bagnold run`s, 1000

@@ -34,7 +34,7 @@ void register_run(CLI::App& app) {
   cmd->add_option("--out", args->out, "HDF5 output file (config, time series, final state)");
   cmd->add_option("--summary", args->summary, "JSON summary (steady-state averages with standard errors)");
   cmd->add_option("--set", args->sets, "override a scene key, e.g. --set run.strain=10 (repeatable)");
-  cmd->add_option("--threads", args->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  cmd->add_option("--threads", args->threads, "threads (results are bit-reproducible for a given count)")->check(CLI::Range(1, 1024));
   cmd->add_flag("--quiet", args->quiet, "no progress line");
   cmd->add_flag("--timing", args->timing,
                 "time the phases of every step (integrate, neighbour build, neighbour prune, forces, checks and "

@@ -30,7 +30,6 @@ from bagnold_pipeline.plotting import save_figure  # noqa: E402,F401  (re-export
 import run_bench  # noqa: E402,F401  (the LAMMPS mapping and statistics, re-used by the sections)
 
 FIG2_TOML = ROOT / "experiments" / "fig2_shear_sweep" / "experiment.toml"
-PASSIVE = run_bench.PASSIVE
 GNU_TIME = "/usr/bin/time"
 
 
@@ -100,7 +99,7 @@ def dt_of(doc: dict) -> float:
 
 
 def run_scene(workdir: Path, doc: dict, threads: int = 1, out_h5: bool = False, env_extra: dict | None = None,
-              wrapper: list[str] = (), args: list[str] = (), passive: bool = True) -> dict:
+              wrapper: list[str] = (), args: list[str] = ()) -> dict:
     """`bagnold run` on `doc`; returns the summary plus proc_wall_s and max_rss_kb of the child.
 
     Max RSS comes from /usr/bin/time (GNU time, %M) around the engine: the rusage of a child
@@ -118,9 +117,7 @@ def run_scene(workdir: Path, doc: dict, threads: int = 1, out_h5: bool = False, 
     if out_h5:
         cmd += ["--out", "state.h5"]
     cmd += list(args)
-    env = dict(os.environ) | (PASSIVE if threads > 1 and passive else {}) | (env_extra or {})
-    if not passive:
-        env.pop("OMP_WAIT_POLICY", None)  # libgomp's default: spin a while, then sleep
+    env = dict(os.environ) | (env_extra or {})
     t0 = time.perf_counter()
     with open(workdir / "stderr.txt", "w") as err:
         proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.DEVNULL, stderr=err, env=env)

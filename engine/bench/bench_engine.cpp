@@ -7,7 +7,7 @@
 // skin 0.1 d: the defaults of a shear scene (CONTRACT_RUN.md).
 //
 // Honest timing:
-//  - wall-clock (UseRealTime): CPU time would hide or double-count OpenMP threads;
+//  - wall-clock (UseRealTime): CPU time would hide or double-count the engine's threads;
 //  - sheared cells are warmed up to strain the warm-up strain first (steady-ish temperature and
 //    contact count), once per configuration; every benchmark call starts from a copy of that
 //    state, so repetitions time statistically equivalent windows;

@@ -6,11 +6,8 @@ particle_steps_per_s (time loop only); the start-up (process wall minus loop: sc
 first neighbour list) is recorded separately: it grows faster than N (~30 s at N = 64000 here,
 NeighbourList::build in the packing, perf), and a --restart from a checkpoint costs the same.
 The configurations are interleaved (rep -> config -> threads) and repeated; medians and the
-median of the per-repetition 2/1 thread ratio are quoted. 2-thread runs use
-OMP_WAIT_POLICY=PASSIVE (run_bench.py says why); at the two sizes of the issue's thread target
-(N = 1000 and 10 000, nu of the N scan) each repetition adds a 2-thread run with libgomp's default
-waiting (spin, then sleep), `threads_2_over_1_default_wait`: every wake-up of a passive thread is
-a futex call, 12-24 us on this VM, against a 1000-sphere step of ~7 us. All runs (1 and 2 threads) start in
+median of the per-repetition 2/1 thread ratio are quoted (threads: the engine's own team,
+thread_team.hpp, which spins at most 50 us before it sleeps). All runs (1 and 2 threads) start in
 particles.order = "layers" (slots by y layer; initial_state.cpp says why it matters for threads
 and not otherwise), so the 2/1 ratio compares like with like.
 
@@ -76,11 +73,6 @@ def run(work: Path, quick: bool, log=print) -> list[dict]:
                     | {f"t_{k}": s["timing_s"][k] for k in PHASES})
         log(f"  N={n:6d} nu={nu:<4g} threads={t} rep {rep}: {rows[-1]['particle_steps_per_s']:.3g} p-steps/s, "
             f"RSS {s['max_rss_kb'] / 1024:.1f} MiB, start-up {rows[-1]['startup_s']:.1f} s")
-        if t == 2 and n in (1000, 10000) and nu == p["n_nu"]:
-            s = bc.run_scene(work / f"cost_n{n}_nu{nu:g}_t{t}_r{rep}_default_wait", doc, threads=t, passive=False)
-            rows.append({"n": n, "nu": nu, "threads": t, "rep": rep, "wait": "default",
-                         "particle_steps_per_s": s["particle_steps_per_s"], "load": bc.load()[0]})
-            log(f"  N={n:6d} nu={nu:<4g} threads={t} rep {rep} default waiting: {rows[-1]['particle_steps_per_s']:.3g} p-steps/s")
     return rows
 
 
@@ -105,15 +97,14 @@ def vcpu_probe(work: Path, p: dict, rep: int, log=print) -> list[dict]:
 
 def summarise(rows: list[dict]) -> dict:
     probes = [r for r in rows if "probe_cpu" in r]
-    spinning = [r for r in rows if r.get("wait") == "default"]
-    rows = [r for r in rows if "probe_cpu" not in r and "wait" not in r]
+    rows = [r for r in rows if "probe_cpu" not in r]
     med = {}
     for (n, nu, t) in sorted({(r["n"], r["nu"], r["threads"]) for r in rows}):
         sel = [r for r in rows if (r["n"], r["nu"], r["threads"]) == (n, nu, t)]
         med[(n, nu, t)] = {"n": n, "nu": nu, "threads": t, "particle_steps_per_s": bc.median(r["particle_steps_per_s"] for r in sel),
                            "max_rss_kb": bc.median(r["max_rss_kb"] for r in sel),
                            "startup_s": bc.median(r["startup_s"] for r in sel), "reps": len(sel)}
-    ratios, phases, spin_ratios = {}, {}, {}
+    ratios, phases = {}, {}
     for (n, nu) in sorted({(r["n"], r["nu"]) for r in rows}):
         per_rep, per_phase = [], {k: [] for k in PHASES}
         for rep in sorted({r["rep"] for r in rows}):
@@ -126,14 +117,6 @@ def summarise(rows: list[dict]) -> dict:
                         # per step: the two runs have the same step count
                         per_phase[k].append(one[0][f"t_{k}"] / two[0][f"t_{k}"])
         ratios[(n, nu)] = bc.median(per_rep)
-        per_rep_spin = []
-        for rep in sorted({r["rep"] for r in spinning}):
-            one = [r for r in rows if (r["n"], r["nu"], r["rep"], r["threads"]) == (n, nu, rep, 1)]
-            two = [r for r in spinning if (r["n"], r["nu"], r["rep"]) == (n, nu, rep)]
-            if one and two:
-                per_rep_spin.append(two[0]["particle_steps_per_s"] / one[0]["particle_steps_per_s"])
-        if per_rep_spin:
-            spin_ratios[(n, nu)] = bc.median(per_rep_spin)
         phases[(n, nu)] = {k: bc.median(v) for k, v in per_phase.items() if v}
         one_t = [r for r in rows if (r["n"], r["nu"], r["threads"]) == (n, nu, 1)]
         if one_t:  # each phase's share of the 1-thread loop
@@ -163,7 +146,6 @@ def summarise(rows: list[dict]) -> dict:
     slope = float(np.polyfit([m["n"] for m in n_scan], [m["max_rss_kb"] * 1024.0 for m in n_scan], 1)[0]) if len(n_scan) > 1 else float("nan")
     return {"medians": list(med.values()),
             "threads_2_over_1": [{"n": n, "nu": nu, "ratio": v} for (n, nu), v in ratios.items()],
-            "threads_2_over_1_default_wait": [{"n": n, "nu": nu, "ratio": v} for (n, nu), v in spin_ratios.items()],
             "phase_1_over_2_threads": [{"n": n, "nu": nu} | v for (n, nu), v in phases.items()],
             "vcpu_probe": vcpu,
             "memory": {"baseline_n": base["n"], "baseline_rss_kb": base["max_rss_kb"], "per_n": mem,

@@ -24,7 +24,7 @@ GROUPS = (("neighbour list (build, track, bins)", ("NeighbourList",)),
           ("contact forces", ("ContactForces", "::pair<")),
           ("measurement (stress samples, HDF5)", ("ShearSample", "H5", "steady_state", "ContactTally")),
           ("integration and boundaries (step, kick, drift, wrap, image)", ("Simulation", "Box", "nearbyint", "floor")),
-          ("OpenMP runtime", ("libgomp",)),
+          ("thread team (waiting, waking)", ("ThreadTeam", "libgomp")),
           ("kernel (system calls, page faults, scheduler)", ("[kernel",)),
           ("start-up (dynamic loader, scene, packing)", ("ld-linux", "_dl_", "packing", "Packing", "toml", "parse")))
 

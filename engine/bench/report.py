@@ -206,10 +206,8 @@ def analyse(args, res: dict, failures: dict, load_start, budget) -> dict:
         s["cost_scaling"] = cs
         s["threads_2_over_1"] = {str(n): cost_scaling.threads_ratio_at(cs, n, p["n_nu"]) for n in (1000, 10000)}
         s["threads_2_over_1_note"] = (f"median of per-repetition ratios of particle-steps/s, nu = {p['n_nu']:g}, "
-                                      "particles.order = layers, OMP_WAIT_POLICY=PASSIVE for 2 threads; null = N not in this mode's scan")
+                                      "particles.order = layers; null = N not in this mode's scan")
         s["memory_bytes_per_particle"] = cs["memory"]["fit_bytes_per_particle"]
-        s["threads_2_over_1_default_wait"] = {str(n): cost_scaling.threads_ratio_at(cs, n, p["n_nu"], "threads_2_over_1_default_wait")
-                                              for n in (1000, 10000)}
         s["threads_even_split_ceiling"] = (cs["vcpu_probe"] or {}).get("even_split_ceiling")
         s["threads_even_split_ceiling_note"] = (
             "2 x (slower / faster) of the same 1-thread run pinned to CPU 0 and to CPU 1, median over repetitions: "
@@ -282,8 +280,6 @@ def write_readme(path: Path, s: dict, budget, quick: bool) -> None:
         L += ["## Cost growth (cost_scaling.png, cost_scaling.csv, cost_scaling_summary.json)", "",
               f"threads 2/1 (particle-steps/s): N = 1000: {_f(s['threads_2_over_1'].get('1000'))}, N = 10000: "
               f"{_f(s['threads_2_over_1'].get('10000'))} ({s['threads_2_over_1_note']}).",
-              f"With libgomp's default waiting (spin, then sleep): N = 1000: {_f(s['threads_2_over_1_default_wait'].get('1000'))}, "
-              f"N = 10000: {_f(s['threads_2_over_1_default_wait'].get('10000'))}.",
               f"Ceiling of that ratio on this machine during the run: {_f(s['threads_even_split_ceiling'])} "
               f"({s['threads_even_split_ceiling_note']}; CPU 0 "
               f"{_f((cs['vcpu_probe'] or {}).get('cpu0_particle_steps_per_s'))}, CPU 1 "

@@ -319,13 +319,6 @@ def bagnold_exe() -> Path:
     return build / "bin" / "bagnold"
 
 
-# libgomp's default (spin, then sleep) makes a 2-thread run on a loaded 2-core machine 100-1000x
-# slower than 1 thread (each of the several barriers per step waits for a descheduled spinner);
-# the side-by-side therefore runs multi-threaded Bagnold with passive waiting, and the Google
-# Benchmark pass is run both ways (benchmarks.json: default, benchmarks_passive.json).
-PASSIVE = {"OMP_WAIT_POLICY": "PASSIVE"}
-
-
 def run_bagnold(workdir: Path, toml: str, threads: int, extra: list[str] = (), out_h5: bool = False) -> dict:
     workdir.mkdir(parents=True, exist_ok=True)
     (workdir / "scene.toml").write_text(toml)
@@ -334,8 +327,7 @@ def run_bagnold(workdir: Path, toml: str, threads: int, extra: list[str] = (), o
         cmd += ["--out", "state.h5"]
     cmd += [a for kv in extra for a in ("--set", kv)]
     cmd = pinned(cmd, threads)
-    env = dict(os.environ) | (PASSIVE if threads > 1 else {})
-    r = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, env=env)
+    r = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True)
     if r.returncode != 0:
         raise RuntimeError(f"bagnold run failed (exit {r.returncode}) in {workdir}: {r.stderr.strip()}")
     return json.loads((workdir / "summary.json").read_text())
@@ -405,8 +397,7 @@ def compare_scene(work: Path, nu: float, mu: float, strain: float, transient: fl
         if abs(s["dt"] - p["dt"]) > 1e-12 * p["dt"]:
             raise RuntimeError(f"time steps differ: Bagnold {s['dt']} vs this script's t_c/50 = {p['dt']}")
         rows.append(row(p["name"], "bagnold", t, p, s["particle_steps_per_s"], bagnold_obs(s),
-                        steps=s["steps"], wall_s=s["wall_s"], strain=run_strain, transient_strain=transient,
-                        omp_wait_policy="PASSIVE" if t > 1 else "default"))
+                        steps=s["steps"], wall_s=s["wall_s"], strain=run_strain, transient_strain=transient))
         log(f"  bagnold  {p['name']} threads={t}: {s['particle_steps_per_s']:.3g} particle-steps/s")
     x, v, box, offset = bagnold_initial_state(work / p["name"] / "initial", toml)
     for n in lammps_procs:
@@ -550,9 +541,7 @@ def machine() -> dict:
 
 
 def write_readme(path: Path, info: dict, args, table: str, figs: dict, info_end: dict) -> None:
-    passive = figs.get("passive", {}).get("thread_scaling_1_to_2", {})
-    scal = "\n".join(f"  {k}: x{v:.2f} (default OpenMP waiting), x{passive.get(k, float('nan')):.2f} (OMP_WAIT_POLICY=PASSIVE)"
-                     for k, v in figs["thread_scaling_1_to_2"].items())
+    scal = "\n".join(f"  {k}: x{v:.2f}" for k, v in figs["thread_scaling_1_to_2"].items())
     kern = "\n".join(f"  {k}: {v:.2f}" for k, v in figs["smooth_over_general_mu0"].items())
     med = "\n".join(f"  {k:<52} {v:10.4g}" for k, v in figs["median_particle_steps_per_s"].items())
     text = f"""# Performance: engine benchmarks and the LAMMPS side-by-side
@@ -565,7 +554,7 @@ Load average at start {tuple(round(x, 2) for x in info['load_average'])}, at end
 are only meaningful when the load is below ~1).
 
 Files: `benchmarks.json` (Google Benchmark JSON of build/bin/bench_engine; medians over
-repetitions; `benchmarks_passive.json` the 2-thread cases with OMP_WAIT_POLICY=PASSIVE),
+repetitions),
 `lammps_comparison.json` (a list of rows: scene, engine, threads, n_particles, nu, e, mu,
 particle_steps_per_s, S, S_err, S_dof, P, P_err, P_dof, T, T_err, T_dof, ...), `lammps_agreement.json`
 (per scene and quantity the Bagnold - LAMMPS difference in combined standard errors z, the
@@ -586,7 +575,7 @@ LAMMPS input and the stress definitions are documented in engine/bench/run_bench
 {table}
 ```
 
-Google Benchmark medians, particle-steps/s (default OpenMP environment):
+Google Benchmark medians, particle-steps/s:
 ```
 {med}
 ```
@@ -604,11 +593,9 @@ Notes for reading the numbers:
   comparison in combined standard errors is then one between independent estimates.
 - 2-thread Bagnold rows and 2-rank LAMMPS rows run the shorter `--parallel-strain`
   ({args.parallel_strain}); they are there for speed, their stresses have larger errors.
-- OpenMP waiting: on a loaded 2-core machine libgomp's default (spin, then sleep) made 2-thread
-  steps up to ~1000x slower than 1 thread; multi-threaded side-by-side runs use
-  OMP_WAIT_POLICY=PASSIVE, and the benchmarks are given both ways (benchmarks.json default,
-  benchmarks_passive.json passive, 2-thread cases only). OpenMPI's busy polling has the same
-  problem for 2 LAMMPS ranks.
+- Bagnold's threads are its own team (engine/include/bagnold/thread_team.hpp; a waiting thread
+  spins for at most 50 us, then sleeps), not OpenMP: OMP_* variables do not affect it. OpenMPI's
+  busy polling can make 2 LAMMPS ranks slow on a loaded 2-core machine.
 - LAMMPS here has no OPENMP package; its parallel rows are MPI ranks (mpirun -np 2).
 """
     path.write_text(text)
@@ -649,10 +636,6 @@ def main(argv=None) -> int:
         print("== Google Benchmark (build/bin/bench_engine) ==", flush=True)
         bench = run_benchmarks(args.out / "benchmarks.json", args.quick)
         figs = benchmark_figures(bench)
-        print("== Google Benchmark again with OMP_WAIT_POLICY=PASSIVE (see run_bagnold) ==", flush=True)
-        passive = run_benchmarks(args.out / "benchmarks_passive.json", args.quick, PASSIVE, only="threads:2")
-        one_thread = [b for b in bench["benchmarks"] if "/threads:1/" in b["run_name"]]
-        figs["passive"] = benchmark_figures({"benchmarks": one_thread + passive["benchmarks"]})
 
     print(f"== Side-by-side with LAMMPS: strain {args.strain}, transient {args.transient} ==", flush=True)
     rows = []

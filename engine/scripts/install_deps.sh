@@ -10,7 +10,7 @@ set -euo pipefail
 base_packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libhdf5-dev libgsl-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libtomlplusplus-dev libcli11-dev libfmt-dev libomp-dev nlohmann-json3-dev
+  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   python3 python3-numpy python3-matplotlib python3-pytest python3-h5py python3-scipy
 )
 bench_packages=(lammps openmpi-bin)

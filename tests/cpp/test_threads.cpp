@@ -1,4 +1,4 @@
-// OpenMP: forces agree across thread counts to rounding; a run with a given thread count is
+// Threads: forces agree across thread counts to rounding; a run with a given thread count is
 // bit-reproducible.
 #include <gtest/gtest.h>
 

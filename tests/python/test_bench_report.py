@@ -97,8 +97,8 @@ def test_quick_report_writes_every_section(tmp_path, bagnold_exe):
             assert k in r
     assert any(r["is_default"] for r in s["pareto"])
     assert set(s["error_per_second"]) == {"bagnold", "lammps"}
-    assert set(s["threads_2_over_1"]) == {"1000", "10000"} == set(s["threads_2_over_1_default_wait"])
-    assert s["threads_2_over_1_default_wait"]["1000"] > 0  # the quick scan has N = 1000 at the thread nu
+    assert set(s["threads_2_over_1"]) == {"1000", "10000"}
+    assert s["threads_2_over_1"]["1000"] > 0  # the quick scan has N = 1000 at the thread nu
     # the vCPU probe (both CPUs, every repetition) and the per-phase thread ratios
     probe = s["cost_scaling"]["vcpu_probe"]
     assert probe is None or (0 < s["threads_even_split_ceiling"] <= 2.0 and probe["slow_over_fast"])

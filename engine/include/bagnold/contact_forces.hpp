@@ -7,14 +7,13 @@
 //   - empty History types take no memory and no copying;
 //   - Measure == false: no tally is kept (a run pays for stress only on the steps that sample it).
 //
-// Newton's third law is applied pairwise (half list). Threads (OpenMP) accumulate into private
+// Newton's third law is applied pairwise (half list). Threads (thread_team.hpp) accumulate into private
 // force buffers that are summed in a fixed order, so a run is bit-reproducible for a given
 // thread count.
 //
 // Contact history lifetime: a pair's history is value-initialised when the pair enters the list,
 // carried across list rebuilds, and reset to T{} on every step the pair is not touching, so a
 // contact that opens forgets its past (a re-contact starts fresh).
-#include <omp.h>
 
 #include <algorithm>
 
@@ -172,14 +171,14 @@ class ContactForces {
 
   /// Zero the force (and torque) accumulators and add all contact forces (Zeroed: the caller
   /// has zeroed p.f and p.tau already, in a pass of its own over the particles).
-  /// `threads` is explicit (not OpenMP's global default) so results depend only on arguments.
+  /// `threads` is explicit (not a global default) so results depend only on arguments.
   /// `vel` gives the velocities the laws see (StoredVelocity: p.v and p.w as they are).
   template <bool Measure, bool Zeroed = false, class Velocity = StoredVelocity<D>>
   void compute(Particles<D>& p, const Box<D>& box, const NeighbourList<D>& nl, double dt,
                ContactTally<D>* tally = nullptr, int threads = 1, const Velocity& vel = {}) {
     const std::size_t n = p.size();
     AngVec<D>* tau = kTorque ? p.tau.data() : nullptr;
-    if (threads <= 1) {  // inline, outside the OpenMP runtime (parallel.hpp says why)
+    if (threads <= 1) {  // inline, outside the thread team (parallel.hpp says why)
       if (!Zeroed) clear(p.f.data(), tau, 0, n);
       DirectSink<D> sink{p.f.data(), tau};
       pairs_in<Measure>(p, box, nl, dt, 0, nl.n_active(), sink, tally, vel);
@@ -188,9 +187,9 @@ class ContactForces {
     }
     ensure_buffers(n, threads, nl.n_active());
     std::vector<ContactTally<D>> tallies(Measure ? threads : 0);
-#pragma omp parallel num_threads(threads)
-    {
-      const int team = omp_get_num_threads(), t = omp_get_thread_num();
+    ThreadTeam& crew = thread_team(threads);
+    const int team = threads;
+    const auto job = [&](int t) {
       // Pairs in equal contiguous blocks (not rows: in a half list of randomly ordered slots the
       // first half of the rows holds three quarters of the pairs). Rows are ascending and
       // partners lie above their owner, so the slots of block t's pairs start at its first
@@ -213,12 +212,10 @@ class ContactForces {
       RoutedSink<D> sink{p.f.data(), kTorque ? p.tau.data() : nullptr, force_buf_[t].data(),
                          kTorque ? torque_buf_[t].data() : nullptr, lo, hi - lo, touched_[t].data()};
       ContactTally<D>* my_tally = Measure ? &tallies[t] : nullptr;
-      if (!Zeroed) {
-#pragma omp barrier  // p.f cleared before any thread adds to it
-      }
+      if (!Zeroed) crew.barrier();  // p.f cleared before any thread adds to it
       pairs_in<Measure>(p, box, nl, dt, m_lo, m_hi, sink, my_tally, vel);
       n_touched_[t] = sink.n_touched;
-#pragma omp barrier
+      crew.barrier();
       for (int s = 0; s < team; ++s) {
         if (s == t) continue;
         Vec<D>* const fs = force_buf_[s].data();
@@ -238,7 +235,8 @@ class ContactForces {
       }
       // each particle's wall contacts touch only that particle: no buffers needed
       wall_rows<Measure>(p, dt, lo, hi, my_tally, vel);
-    }
+    };
+    crew.run(job);
     if constexpr (Measure) {
       if (tally) {
         for (const auto& tl : tallies) tally->merge(tl);

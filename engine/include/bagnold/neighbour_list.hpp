@@ -69,8 +69,8 @@ class NeighbourList {
     set_prune_fraction(prune_fraction);
   }
 
-  /// OpenMP threads for builds (the list is the same for any count; one thread stays outside
-  /// the OpenMP runtime, parallel.hpp).
+  /// Threads for builds and prunes (the list is the same for any count; one thread runs inline,
+  /// parallel.hpp).
   void set_threads(int threads) { threads_ = std::max(1, threads); }
 
   /// Takes effect at the next build (or prune).
@@ -132,14 +132,12 @@ class NeighbourList {
       // Blocks of rows on each thread into its own arrays, joined in thread order: the same list
       // as one thread builds (the build was ~13 % of a 2-thread run at N = 10 000, serial, perf).
       scratch_.resize(static_cast<std::size_t>(threads_));
-#pragma omp parallel num_threads(threads_)
-      {
-        const int team = omp_get_num_threads(), t = omp_get_thread_num();
+      on_threads(threads_, [&](int t) {
         Scratch& sc = scratch_[t];
         sc.partner.clear();
         sc.shift.clear();
-        rows(p, box, block_begin(n, team, t), block_begin(n, team, t + 1), most_candidates, sc, sc.partner, sc.shift);
-      }
+        rows(p, box, block_begin(n, threads_, t), block_begin(n, threads_, t + 1), most_candidates, sc, sc.partner, sc.shift);
+      });
       for (int t = 0; t < threads_; ++t) {
         partner.insert(partner.end(), scratch_[t].partner.begin(), scratch_[t].partner.end());
         shift.insert(shift.end(), scratch_[t].shift.begin(), scratch_[t].shift.end());
@@ -167,12 +165,10 @@ class NeighbourList {
       // each thread its block of pairs into its own stretch of `active`, closed up in order after
       std::vector<std::size_t>& kept = prune_kept_;
       kept.assign(static_cast<std::size_t>(threads_), 0);
-#pragma omp parallel num_threads(threads_)
-      {
-        const int team = omp_get_num_threads(), t = omp_get_thread_num();
-        const std::size_t lo = block_begin(n_pairs, team, t);
-        kept[t] = prune_block(p, box, lo, block_begin(n_pairs, team, t + 1), active.data() + lo);
-      }
+      on_threads(threads_, [&](int t) {
+        const std::size_t lo = block_begin(n_pairs, threads_, t);
+        kept[t] = prune_block(p, box, lo, block_begin(n_pairs, threads_, t + 1), active.data() + lo);
+      });
       std::size_t m = kept[0];
       for (int t = 1; t < threads_; ++t) {
         const std::size_t lo = block_begin(n_pairs, threads_, t);

@@ -1,22 +1,33 @@
 #pragma once
-// Loops over particle slots on a given number of OpenMP threads.
+// Loops over particle slots on a given number of threads (thread_team.hpp).
 //
-// With one thread the loop runs inline, outside the OpenMP runtime: an `if (false)` or
-// `num_threads(1)` parallel region still calls into libgomp, which on this machine made ~8 futex
-// system calls per step and cost 10 % of a 1000-sphere run (perf, reports/performance/PROFILE.md).
+// With one thread the loop runs inline, outside any team (under OpenMP, an `if (false)` or
+// `num_threads(1)` parallel region still called into libgomp, which on this machine made ~8 futex
+// system calls per step and cost 10 % of a 1000-sphere run: perf, reports/performance/PROFILE.md).
 // With more threads each gets one contiguous block of slots (the same split on every call), so
 // results are bit-reproducible for a given thread count.
-#include <omp.h>
-
 #include <algorithm>
 #include <cstddef>
 #include <vector>
+
+#include "bagnold/thread_team.hpp"
 
 namespace bagnold {
 
 /// First slot of thread t's block when n slots are split over `threads` threads.
 inline std::size_t block_begin(std::size_t n, int threads, int t) {
   return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+}
+
+/// Run job(t) for t = 0 .. threads - 1, each on its own thread of the team of that size (t = 0
+/// on the caller); one thread: job(0), inline.
+template <class Job>
+void on_threads(int threads, Job job) {
+  if (threads <= 1) {
+    job(0);
+    return;
+  }
+  thread_team(threads).run(job);
 }
 
 /// A reduction over slots [0, n): `body(lo, hi)` returns the partial result of a block, one block
@@ -27,15 +38,9 @@ template <class T, class Body, class Combine>
 T reduce_blocks(std::size_t n, int threads, Body body, Combine combine) {
   if (threads <= 1) return body(std::size_t{0}, n);
   std::vector<T> part(static_cast<std::size_t>(threads));
-  int team = 1;
-#pragma omp parallel num_threads(threads)
-  {
-    const int size = omp_get_num_threads(), t = omp_get_thread_num();  // size: may be below `threads`
-    if (t == 0) team = size;
-    part[t] = body(block_begin(n, size, t), block_begin(n, size, t + 1));
-  }
+  on_threads(threads, [&](int t) { part[t] = body(block_begin(n, threads, t), block_begin(n, threads, t + 1)); });
   T out = part[0];
-  for (int t = 1; t < team; ++t) out = combine(out, part[t]);
+  for (int t = 1; t < threads; ++t) out = combine(out, part[t]);
   return out;
 }
 

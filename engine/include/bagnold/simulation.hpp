@@ -232,7 +232,8 @@ class Simulation {
     rebuild();
   }
 
-  /// OpenMP threads for the contact loop (results are bit-reproducible for a given count).
+  /// Threads for the particle passes, list builds and the contact loop (parallel.hpp; results are
+  /// bit-reproducible for a given count).
   void set_threads(int threads) {
     threads_ = std::max(1, threads);
     nl_.set_threads(threads_);
@@ -293,21 +294,22 @@ class Simulation {
       // each thread notes its wrapped slots in its own block of wrap_slots_, starting at its lo
       std::vector<std::size_t>& wrap_count = wrap_count_;
       std::vector<std::size_t>& wrap_lo = wrap_lo_;
+      std::vector<double>& max_c2_of = max_c2_of_;
       wrap_count.assign(static_cast<std::size_t>(threads_), 0);
       wrap_lo.assign(static_cast<std::size_t>(threads_), 0);
-#pragma omp parallel num_threads(threads_) reduction(max : max_c2)
-      {
-        const int team = omp_get_num_threads(), t = omp_get_thread_num();
-        const std::size_t lo = block_begin(n, team, t);
+      max_c2_of.assign(static_cast<std::size_t>(threads_), 0.0);
+      on_threads(threads_, [&](int t) {
+        const std::size_t lo = block_begin(n, threads_, t);
         wrap_lo[t] = lo;
-        const std::size_t hi = block_begin(n, team, t + 1);
-        max_c2 = drift_slots<CompleteKick>(pass, lo, hi, wrap_slots_.data() + lo, wrap_count[t]);
+        const std::size_t hi = block_begin(n, threads_, t + 1);
+        max_c2_of[t] = drift_slots<CompleteKick>(pass, lo, hi, wrap_slots_.data() + lo, wrap_count[t]);
         // the last step's f(t - dt), about to become the accumulators: cleared by block here, not
         // by one serial memset after the region (2 % of a 2-thread run at N = 10 000, perf)
         std::memset(static_cast<void*>(f_old_[lo].data()), 0, (hi - lo) * sizeof(Vec<D>));
         if constexpr (kRotation) std::memset(static_cast<void*>(tau_old_[lo].data()), 0, (hi - lo) * sizeof(AngVec<D>));
-      }
+      });
       for (int t = 0; t < threads_; ++t) {  // gather the per-thread lists (rarely non-empty)
+        max_c2 = std::max(max_c2, max_c2_of[t]);
         for (std::size_t k = 0; k < wrap_count[t]; ++k) wrap_slots_[n_wrap++] = wrap_slots_[wrap_lo[t] + k];
       }
     }
@@ -546,11 +548,7 @@ class Simulation {
       correct_slots(0, n);
       return;
     }
-#pragma omp parallel num_threads(threads_)
-    {
-      const int team = omp_get_num_threads(), t = omp_get_thread_num();
-      correct_slots(block_begin(n, team, t), block_begin(n, team, t + 1));
-    }
+    on_threads(threads_, [&](int t) { correct_slots(block_begin(n, threads_, t), block_begin(n, threads_, t + 1)); });
   }
 
   // dt/2 and g are copied to locals so the stores below cannot force their reload (see DriftPass)
@@ -600,6 +598,7 @@ class Simulation {
   bool kick_tables_stale_ = true;
   std::vector<std::uint32_t> wrap_slots_;  ///< slots that left the box this step
   std::vector<std::size_t> wrap_count_, wrap_lo_;  ///< per thread: its wrapped slots, its first slot
+  std::vector<double> max_c2_of_;                   ///< per thread: its largest squared relative speed
   std::int64_t step_ = 0;
   double time_ = 0.0;
   int threads_ = 1;

@@ -34,7 +34,7 @@ InitialState explicit_state(const SceneConfig& sc) {
 }
 
 // particles.order = "layers": slots sorted by y layer (one largest diameter thick), then z layer,
-// then x. With OpenMP the particle passes and the force reduction split the slots into
+// then x. With threads the particle passes and the force reduction split the slots into
 // contiguous blocks, and the pair loop the pairs (rows in slot order): in random slot order every
 // thread reads and writes the whole particle arrays, in layer order a block is a y slab and
 // touches its neighbours only. The y order survives shear (particles move across y only by

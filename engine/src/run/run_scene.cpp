@@ -1,7 +1,6 @@
 #include "bagnold/run/run_scene.hpp"
 
 #include <fmt/core.h>
-#include <omp.h>
 
 #include <chrono>
 #include <cmath>
@@ -320,7 +319,6 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
 }  // namespace
 
 RunResult run_scene(const SceneConfig& sc, const RunOptions& opt) {
-  omp_set_num_threads(std::max(1, opt.threads));
   InitialState st = make_initial_state(sc);
   // Characteristic impact speed for speed-dependent contact times: the relative streaming speed
   // across a sheared cell; for explicit scenes twice the fastest particle (head-on partners) or
