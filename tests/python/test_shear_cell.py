@@ -127,3 +127,26 @@ def test_layer_order_puts_the_same_packing_in_y_layers(bagnold_exe, tmp_path):
     steps = lambda x: np.diff(np.floor((x[:, 1] - lo) / 1.0))
     assert np.count_nonzero(steps(x_layer) < 0) <= 2
     assert np.count_nonzero(steps(x_pack) < 0) > 20
+
+
+def test_auto_order_is_packing_on_one_thread_and_layers_on_two(bagnold_exe, tmp_path):
+    """particles.order = "auto", the default: one thread keeps the packer's order (the same run as
+    order = "packing", bit for bit), two threads take the layer order (same as "layers")."""
+    finals, orders = {}, {}
+    for order, threads in (("auto", 1), ("packing", 1), ("auto", 2), ("layers", 2)):
+        scene = tmp_path / f"{order}{threads}.toml"
+        text = BASE.format(seed=3, n=216, nu=0.3, e=0.8, strain=1e-4, transient=0.0)
+        if order != "auto":
+            text = text.replace("solids_fraction = 0.3", f"solids_fraction = 0.3\norder = \"{order}\"")
+        scene.write_text(text)
+        out, summary = tmp_path / f"{order}{threads}.h5", tmp_path / f"{order}{threads}.json"
+        r = subprocess.run([bagnold_exe, "run", scene, "--out", out, "--summary", summary, "--quiet",
+                            "--threads", str(threads)], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        with h5py.File(out, "r") as f:
+            finals[(order, threads)] = f["/final/x"][:]
+        orders[(order, threads)] = json.loads(summary.read_text())["particle_order"]
+    assert np.array_equal(finals[("auto", 1)], finals[("packing", 1)])
+    assert orders[("auto", 1)] == "packing" and orders[("auto", 2)] == "layers"
+    assert np.array_equal(finals[("auto", 2)], finals[("layers", 2)])
+    assert not np.allclose(finals[("auto", 2)], finals[("packing", 1)], atol=1e-3)

@@ -39,7 +39,11 @@ InitialState explicit_state(const SceneConfig& sc) {
 // thread reads and writes the whole particle arrays, in layer order a block is a y slab and
 // touches its neighbours only. The y order survives shear (particles move across y only by
 // diffusion); the x order does not. Measured (10 000 spheres, nu 0.5, mu 0.5, strain 0.6,
-// 2 threads over 1): 1.0-1.2x in packing order, 1.4x in layer order (reports/performance).
+// 2 threads over 1): 1.0-1.2x in packing order, 1.4x in layer order (reports/performance); 2 threads,
+// 1000 spheres, packing -> layers: 0.096 -> 0.088 s (nu 0.3 smooth), 0.168 -> 0.143 s (nu 0.5
+// mu 0.5; PROFILE.md, session 6). "auto" (the default) therefore takes layers on more than one
+// thread and keeps the packer's order on one, where the order makes no measurable difference
+// (cache-resident at these sizes) and every 1-thread result stays as it was.
 void order_by_layers(const Box<3>& box, double width, std::vector<Vec3>& x, std::vector<double>& radii,
                      std::vector<std::int32_t>& species) {
   const auto layer = [&](const Vec3& p, int d) { return static_cast<long>(std::floor((p[d] - box.lo()[d]) / width)); };
@@ -65,7 +69,12 @@ void order_by_layers(const Box<3>& box, double width, std::vector<Vec3>& x, std:
 
 }  // namespace
 
-InitialState make_initial_state(const SceneConfig& sc) {
+std::string resolved_order(const SceneConfig& sc, int threads) {
+  if (sc.order != "auto") return sc.order;
+  return threads > 1 ? "layers" : "packing";
+}
+
+InitialState make_initial_state(const SceneConfig& sc, int threads) {
   if (sc.explicit_particles()) return explicit_state(sc);
   std::vector<double> radii;
   std::vector<std::int32_t> species;
@@ -92,7 +101,7 @@ InitialState make_initial_state(const SceneConfig& sc) {
     throw SceneError(fmt::format("scene key `particles.solids_fraction` = {}: {}", sc.solids_fraction, e.what()));
   }
 
-  if (sc.order == "layers") order_by_layers(st.box, 2.0 * *std::max_element(radii.begin(), radii.end()), x, radii, species);
+  if (resolved_order(sc, threads) == "layers") order_by_layers(st.box, 2.0 * *std::max_element(radii.begin(), radii.end()), x, radii, species);
 
   std::mt19937_64 rng(sc.seed ^ 0x9e3779b97f4a7c15ULL);  // a stream distinct from the packing's
   std::normal_distribution<double> gauss(0.0, 1.0);

@@ -17,6 +17,10 @@ struct InitialState {
   Vec3 gravity = Vec3::Zero();
 };
 
-InitialState make_initial_state(const SceneConfig& scene);
+/// `threads`: the run's thread count, which resolves particles.order = "auto".
+InitialState make_initial_state(const SceneConfig& scene, int threads = 1);
+
+/// The slot order particles.order resolves to on `threads` threads: "packing" or "layers".
+std::string resolved_order(const SceneConfig& scene, int threads);
 
 }  // namespace bagnold

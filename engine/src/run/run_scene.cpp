@@ -229,6 +229,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   js["contact_time"] = laws.contact_time;
   js["steps"] = steps_done;
   js["threads"] = opt.threads;
+  if (!sc.explicit_particles()) js["particle_order"] = resolved_order(sc, opt.threads);
   js["wall_s"] = wall;
   js["particle_steps_per_s"] = wall > 0 ? static_cast<double>(n) * steps_done / wall : 0.0;
   js["neighbour_builds"] = sim.neighbours().n_builds();
@@ -319,7 +320,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
 }  // namespace
 
 RunResult run_scene(const SceneConfig& sc, const RunOptions& opt) {
-  InitialState st = make_initial_state(sc);
+  InitialState st = make_initial_state(sc, opt.threads);
   // Characteristic impact speed for speed-dependent contact times: the relative streaming speed
   // across a sheared cell; for explicit scenes twice the fastest particle (head-on partners) or
   // the speed of a fall through the box under gravity, whichever is larger.

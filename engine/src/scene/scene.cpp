@@ -202,7 +202,7 @@ SceneConfig parse_scene(const std::string& toml_text, const std::vector<std::str
   if (!c.explicit_particles()) {
     c.solids_fraction = parts.number_in("solids_fraction", 0.0, 0.64, std::nullopt, true, false);
     c.velocity_fluctuation = parts.number_in("velocity_fluctuation", 0.0, kInf, 0.5);
-    c.order = parts.choice("order", {"packing", "layers"}, "packing");
+    c.order = parts.choice("order", {"auto", "packing", "layers"}, "auto");
   }
   parts.reject_unknown();
 

@@ -57,9 +57,10 @@ struct SceneConfig {
   std::vector<ParticleSpec> particle_list; ///< explicit particles (boundary = "explicit")
   double solids_fraction = 0.0;
   double velocity_fluctuation = 0.5;  ///< rms, units of shear_rate * diameter (or absolute if no shear)
-  /// Slot (and id) order of the generated particles: "packing" (the packer's) or "layers" (by
-  /// y layer, then z, then x; threads work on slot blocks, so blocks become y slabs).
-  std::string order = "packing";
+  /// Slot (and id) order of the generated particles: "packing" (the packer's), "layers" (by
+  /// y layer, then z, then x; threads work on slot blocks, so blocks become y slabs), or "auto":
+  /// layers when the run has more than one thread, packing on one (initial_state.cpp says why).
+  std::string order = "auto";
 
   std::string boundary = "lees_edwards";  ///< lees_edwards | periodic | explicit
   std::array<double, 3> aspect{1.0, 1.0, 1.0};
