@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -66,6 +67,21 @@ TEST(ThreadTeam, AnExceptionInAJobIsRethrownAndTheTeamStaysUsable) {
 }
 
 // Past kSpinMicroseconds a waiting member sleeps in std::atomic::wait; the next job must wake it.
+TEST(ThreadTeam, ANestedJobIsRefusedWithAClearError) {
+  ThreadTeam team(2);
+  try {
+    team.run([&](int t) {
+      if (t == 0) team.run([](int) {});
+    });
+    FAIL() << "a nested run() must throw";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot nest"), std::string::npos) << e.what();
+  }
+  std::atomic<int> ran{0};
+  team.run([&](int) { ++ran; });  // and the team still works
+  EXPECT_EQ(ran.load(), 2);
+}
+
 TEST(ThreadTeam, MembersThatFellAsleepTakeTheNextJob) {
   ThreadTeam team(3);
   for (int job = 0; job < 20; ++job) {

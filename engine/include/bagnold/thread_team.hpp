@@ -21,6 +21,7 @@
 #include <chrono>
 #include <exception>
 #include <memory>
+#include <stdexcept>
 #include <mutex>
 #include <thread>
 #include <utility>
@@ -52,11 +53,14 @@ class ThreadTeam {
   /// everything the job writes is visible after it.
   template <class Job>
   void run(const Job& job) {
+    if (busy_.exchange(true, std::memory_order_relaxed))
+      throw std::logic_error("ThreadTeam::run called while a job is running (jobs cannot nest)");
     invoke_ = [](const void* j, int t) { (*static_cast<const Job*>(j))(t); };
     job_ = &job;
     const unsigned epoch = post();
     run_member(0);
     for (int t = 1; t < size_; ++t) await_value(slots_[t].done, epoch);
+    busy_.store(false, std::memory_order_relaxed);
     for (auto& s : slots_) {
       if (s.error) std::rethrow_exception(std::exchange(s.error, nullptr));
     }
@@ -140,6 +144,7 @@ class ThreadTeam {
   }
 
   const int size_;
+  alignas(64) std::atomic<bool> busy_{false};  ///< a job is running (run() refuses to nest)
   alignas(64) std::atomic<unsigned> epoch_{0};  ///< bumped by run(): a new job (or stop) is posted
   void (*invoke_)(const void*, int) = nullptr;  ///< on epoch_'s line: a member reads both at once
   const void* job_ = nullptr;
