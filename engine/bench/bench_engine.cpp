@@ -32,6 +32,7 @@
 #include "bagnold/contact/tangential_spring.hpp"
 #include "bagnold/init/packing.hpp"
 #include "bagnold/simulation.hpp"
+#include "bagnold/thread_team.hpp"
 
 using namespace bagnold;
 
@@ -194,6 +195,31 @@ BAGNOLD_BENCH(BM_ShearSmooth_nu050);
 BAGNOLD_BENCH(BM_ShearGeneralKernelMu0_nu030);
 BAGNOLD_BENCH(BM_ShearFriction_mu050_nu030);
 BAGNOLD_BENCH(BM_ShearFriction_mu050_nu050);
+
+// What a threaded step pays to synchronise (thread_team.hpp; two fork-joins and a barrier per
+// step): an empty job on the 2-member team, and one barrier inside a running job. Both follow the
+// cache line round trip between the two vCPUs, which on this machine has been ~0.19 us at some
+// times and ~0.46-0.51 us at others (PROFILE.md, session 6).
+void BM_TeamForkJoin(benchmark::State& state) {
+  ThreadTeam& team = thread_team(2);
+  const auto empty = [](int) {};
+  for (auto _ : state) team.run(empty);
+}
+
+void BM_TeamBarrier(benchmark::State& state) {
+  ThreadTeam& team = thread_team(2);
+  constexpr int kBarriers = 1000;
+  const auto job = [&](int) {
+    for (int i = 0; i < kBarriers; ++i) team.barrier();
+  };
+  for (auto _ : state) team.run(job);
+  // seconds per barrier (the run's own fork-join adds 1/1000 of one)
+  state.counters["s_per_barrier"] = benchmark::Counter(static_cast<double>(state.iterations()) * kBarriers,
+                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+BENCHMARK(BM_TeamForkJoin)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TeamBarrier)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -17,7 +17,11 @@ not). The two vCPUs of a shared machine need not be equally fast: each repetitio
 short 1-thread probe (N = 1000, nu of the N scan) pinned to CPU 0 and to CPU 1 (taskset). With the
 fixed, even split of work that bit-reproducible threads need, a 2-thread run is no faster than
 its slower half: 2 x (slower / faster) bounds the 2/1 ratio from above (`even_split_ceiling`,
-the median over repetitions), against the faster CPU's 1-thread speed.
+the median over repetitions), against the faster CPU's 1-thread speed. Each repetition also
+times the 2-member thread team's fork-join and barrier (`sync_probe`, bench_engine BM_Team*):
+they follow the cache line round trip between the two vCPUs, which on this host has changed
+from ~0.19 to ~0.45 us and back within minutes, and a 1000-sphere step pays two fork-joins and a
+barrier against ~7 us of work.
 
 Memory: the engine's max RSS from GNU time (bench_common.run_scene), 1-thread runs. Per particle =
 (RSS(N) - RSS(N_min)) / (N - N_min), the smallest system being the baseline (executable,
@@ -59,8 +63,12 @@ def run(work: Path, quick: bool, log=print) -> list[dict]:
     p = plan(quick)
     rows = []
     for rep, (n, nu), t in itertools.product(range(p["reps"]), configs(p), p["threads"]):
-        if (n, nu, t) == (*configs(p)[0], p["threads"][0]):  # each repetition starts with the probe
+        if (n, nu, t) == (*configs(p)[0], p["threads"][0]):  # each repetition starts with the probes
             rows += vcpu_probe(work, p, rep, log)
+            sync = bc.run_bench.sync_probe()
+            if sync:
+                rows.append({"sync_probe": True, "rep": rep} | sync)
+                log(f"  sync probe rep {rep}: fork-join {sync['fork_join_us']:.2f} us, barrier {sync['barrier_us']:.2f} us")
         probe = bc.scene(nu, n, p["k_star"], p["spc"], 1.0, 0.0, p["every"])
         timed = max(100, int(p["particle_steps"] / n))
         strain = timed * bc.dt_of(probe)
@@ -97,7 +105,8 @@ def vcpu_probe(work: Path, p: dict, rep: int, log=print) -> list[dict]:
 
 def summarise(rows: list[dict]) -> dict:
     probes = [r for r in rows if "probe_cpu" in r]
-    rows = [r for r in rows if "probe_cpu" not in r]
+    syncs = [r for r in rows if r.get("sync_probe")]
+    rows = [r for r in rows if "probe_cpu" not in r and not r.get("sync_probe")]
     med = {}
     for (n, nu, t) in sorted({(r["n"], r["nu"], r["threads"]) for r in rows}):
         sel = [r for r in rows if (r["n"], r["nu"], r["threads"]) == (n, nu, t)]
@@ -148,6 +157,8 @@ def summarise(rows: list[dict]) -> dict:
             "threads_2_over_1": [{"n": n, "nu": nu, "ratio": v} for (n, nu), v in ratios.items()],
             "phase_1_over_2_threads": [{"n": n, "nu": nu} | v for (n, nu), v in phases.items()],
             "vcpu_probe": vcpu,
+            "sync_probe": {"fork_join_us": [r["fork_join_us"] for r in syncs], "barrier_us": [r["barrier_us"] for r in syncs]}
+            if syncs else None,
             "memory": {"baseline_n": base["n"], "baseline_rss_kb": base["max_rss_kb"], "per_n": mem,
                        "fit_bytes_per_particle": slope, "nu": base["nu"]}}
 

@@ -283,7 +283,11 @@ def write_readme(path: Path, s: dict, budget, quick: bool) -> None:
               f"Ceiling of that ratio on this machine during the run: {_f(s['threads_even_split_ceiling'])} "
               f"({s['threads_even_split_ceiling_note']}; CPU 0 "
               f"{_f((cs['vcpu_probe'] or {}).get('cpu0_particle_steps_per_s'))}, CPU 1 "
-              f"{_f((cs['vcpu_probe'] or {}).get('cpu1_particle_steps_per_s'))} particle-steps/s).", "",
+              f"{_f((cs['vcpu_probe'] or {}).get('cpu1_particle_steps_per_s'))} particle-steps/s).",
+              "The 2-member thread team's fork-join and barrier at each repetition (bench_engine BM_Team*; they follow the "
+              "cache line round trip between the vCPUs, which on this host changes over minutes): "
+              + (", ".join(f"{a:.2f} / {b:.2f}" for a, b in zip(cs["sync_probe"]["fork_join_us"], cs["sync_probe"]["barrier_us"]))
+                 + " us" if cs.get("sync_probe") else "not measured (no bench_engine)") + ".", "",
               "Per phase (`bagnold run --timing`), 1-thread time over 2-thread time, and the phase's share of the "
               "1-thread loop:", "",
               "| N | ν | integrate | neighbour build | neighbour prune | forces | checks and samples |",

@@ -484,11 +484,27 @@ def run_benchmarks(out: Path, quick: bool, env_extra: dict | None = None, only: 
     return json.loads(out.read_text())
 
 
+def sync_probe(min_time: float = 0.1) -> dict | None:
+    """The 2-member thread team's fork-join and barrier, microseconds (bench_engine BM_Team*):
+    they follow the cache line round trip between the vCPUs, which varies with the host."""
+    exe = Path(os.environ.get("BAGNOLD_BUILD", ROOT / "build")) / "bin" / "bench_engine"
+    if not exe.exists():
+        return None
+    r = subprocess.run([str(exe), "--benchmark_filter=BM_Team", f"--benchmark_min_time={min_time}",
+                        "--benchmark_format=json"], capture_output=True, text=True)
+    if r.returncode != 0:
+        return None
+    by = {b["run_name"].split("/")[0]: b for b in json.loads(r.stdout)["benchmarks"]}
+    return {"fork_join_us": by["BM_TeamForkJoin"]["real_time"], "barrier_us": by["BM_TeamBarrier"]["s_per_barrier"] * 1e6}
+
+
 def benchmark_figures(bench: dict) -> dict:
     """Median particle-steps/s per benchmark/threads, thread scaling, smooth vs general-kernel ratio."""
     med = {}
     for b in bench["benchmarks"]:
         if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+            continue
+        if "particle_steps_per_s" not in b:  # the thread team's synchronisation (BM_Team*)
             continue
         med.setdefault(b["run_name"], []).append(b["particle_steps_per_s"])
     med = {k: float(np.median(v)) for k, v in med.items()}

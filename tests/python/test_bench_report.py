@@ -100,6 +100,9 @@ def test_quick_report_writes_every_section(tmp_path, bagnold_exe):
     assert set(s["threads_2_over_1"]) == {"1000", "10000"}
     assert s["threads_2_over_1"]["1000"] > 0  # the quick scan has N = 1000 at the thread nu
     # the vCPU probe (both CPUs, every repetition) and the per-phase thread ratios
+    sync = s["cost_scaling"]["sync_probe"]  # None only without bench_engine
+    assert sync is None or (len(sync["fork_join_us"]) == len(sync["barrier_us"]) > 0
+                            and all(0 < x < 1e4 for x in sync["fork_join_us"] + sync["barrier_us"]))
     probe = s["cost_scaling"]["vcpu_probe"]
     assert probe is None or (0 < s["threads_even_split_ceiling"] <= 2.0 and probe["slow_over_fast"])
     phases = s["cost_scaling"]["phase_1_over_2_threads"]
