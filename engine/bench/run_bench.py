@@ -469,7 +469,7 @@ def print_table(rows: list[dict], agree: list[dict]) -> str:
 # Google Benchmark
 
 
-def run_benchmarks(out: Path, quick: bool, env_extra: dict | None = None, only: str | None = None) -> dict:
+def run_benchmarks(out: Path, quick: bool) -> dict:
     exe = Path(os.environ.get("BAGNOLD_BUILD", ROOT / "build")) / "bin" / "bench_engine"
     if not exe.exists():
         raise RuntimeError(f"{exe} not found: build with -DBAGNOLD_BENCH=ON (libbenchmark-dev)")
@@ -478,9 +478,7 @@ def run_benchmarks(out: Path, quick: bool, env_extra: dict | None = None, only: 
         args += ["--warmup_strain=0.3", "--benchmark_min_time=0.05", "--benchmark_repetitions=1"]
     else:
         args += ["--benchmark_min_time=0.3", "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true"]
-    if only:
-        args.append(f"--benchmark_filter={only}")
-    subprocess.run(args, check=True, env=dict(os.environ) | (env_extra or {}))
+    subprocess.run(args, check=True)
     return json.loads(out.read_text())
 
 

@@ -4,8 +4,10 @@
 // Why not OpenMP's parallel regions: measured on this project's 2-vCPU machine (PROFILE.md,
 // session 6), libgomp took 2.6-3.4 us per fork-join and 1.3-1.6 us per barrier, with a futex
 // system call on every one even while spinning, and LLVM's libomp 1.5 and 0.9 us; a 1000-sphere
-// step takes ~6.5 us on one thread and opens two regions. A cache line round trip between the
-// two vCPUs is ~0.5 us, and this team's fork-join costs 0.6-0.8 us and its barrier 0.3-0.4 us.
+// step takes ~6.5 us on one thread and opens two regions. This team's costs follow the cache line
+// round trip between the two vCPUs, which the host changes over minutes: with a ~0.45-0.5 us
+// round trip a fork-join costs 0.6-0.8 us and a barrier 0.3-0.5 us, with ~0.19 us 0.1-0.2 and
+// 0.06-0.08 us (libgomp's stay the same: they are system calls). bench_engine's BM_Team* time them.
 //
 // Waiting: a member that waits (for a job, for the others at the barrier, the caller for the
 // job's end) spins for up to kSpinMicroseconds, then sleeps in std::atomic::wait (a futex); a
@@ -21,8 +23,8 @@
 #include <chrono>
 #include <exception>
 #include <memory>
-#include <stdexcept>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <utility>
 #include <vector>

@@ -42,8 +42,8 @@ InitialState explicit_state(const SceneConfig& sc) {
 // 2 threads over 1): 1.0-1.2x in packing order, 1.4x in layer order (reports/performance); 2 threads,
 // 1000 spheres, packing -> layers: 0.096 -> 0.088 s (nu 0.3 smooth), 0.168 -> 0.143 s (nu 0.5
 // mu 0.5; PROFILE.md, session 6). "auto" (the default) therefore takes layers on more than one
-// thread and keeps the packer's order on one, where the order makes no measurable difference
-// (cache-resident at these sizes) and every 1-thread result stays as it was.
+// thread and keeps the packer's order on one, where it mattered little where measured (1000
+// spheres, nu 0.3: 0.126 vs 0.120 s) and keeps every 1-thread result as it was.
 void order_by_layers(const Box<3>& box, double width, std::vector<Vec3>& x, std::vector<double>& radii,
                      std::vector<std::int32_t>& species) {
   const auto layer = [&](const Vec3& p, int d) { return static_cast<long>(std::floor((p[d] - box.lo()[d]) / width)); };
