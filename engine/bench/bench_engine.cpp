@@ -18,6 +18,7 @@
 //    contact loop, kick); no stress tally (sampling cost is measured by `bagnold run` itself).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -56,13 +57,16 @@ struct Initial {
 };
 
 // Random non-overlapping packing, Gaussian fluctuations of rms `v_rms` per component with zero
-// total momentum, plus the streaming profile if sheared.
+// total momentum, plus the streaming profile if sheared. Slots sorted by y, as the engine's
+// default order does on more than one thread (particles.order = "auto": each thread's block of
+// slots is then a y slab), for both thread counts so that 1 and 2 threads run the same scene.
 Initial initial_state(double nu, double gamma_dot, double v_rms, std::uint64_t seed) {
   const double L = std::cbrt(kParticles * std::numbers::pi / 6.0 / nu);
   Initial s{{}, Box<3>(Vec3::Zero(), Vec3(L, L, L), {true, true, true})};
   s.box.set_shear_rate(gamma_dot);
   const std::vector<double> radii(kParticles, 0.5);
-  const auto x = random_packing(radii, s.box, seed);
+  auto x = random_packing(radii, s.box, seed);
+  std::sort(x.begin(), x.end(), [](const Vec3& a, const Vec3& b) { return a[1] < b[1]; });
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, v_rms);
   std::vector<Vec3> v(kParticles);
