@@ -33,7 +33,9 @@ namespace bagnold {
 
 class ThreadTeam {
  public:
-  /// How long a waiting member spins before it sleeps (see the top comment).
+  /// How long a waiting member spins before it sleeps (see the top comment): several
+  /// 1000-sphere steps, so that a member stays awake between the jobs of consecutive steps and
+  /// sleeps only across the run loop's output; a choice, not tuned by measurement.
   static constexpr double kSpinMicroseconds = 50.0;
 
   /// A team of `size` members: the caller of run() and size - 1 threads started here.
