@@ -163,8 +163,8 @@ def summarise(rows: list[dict]) -> dict:
                        "fit_bytes_per_particle": slope, "nu": base["nu"]}}
 
 
-def threads_ratio_at(summary: dict, n: int, nu: float, key: str = "threads_2_over_1") -> float | None:
-    for r in summary.get(key, []):
+def threads_ratio_at(summary: dict, n: int, nu: float) -> float | None:
+    for r in summary.get("threads_2_over_1", []):
         if r["n"] == n and abs(r["nu"] - nu) < 1e-12:
             return r["ratio"]
     return None

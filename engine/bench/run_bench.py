@@ -469,8 +469,12 @@ def print_table(rows: list[dict], agree: list[dict]) -> str:
 # Google Benchmark
 
 
+def bench_engine_exe() -> Path:
+    return Path(os.environ.get("BAGNOLD_BUILD", ROOT / "build")) / "bin" / "bench_engine"
+
+
 def run_benchmarks(out: Path, quick: bool) -> dict:
-    exe = Path(os.environ.get("BAGNOLD_BUILD", ROOT / "build")) / "bin" / "bench_engine"
+    exe = bench_engine_exe()
     if not exe.exists():
         raise RuntimeError(f"{exe} not found: build with -DBAGNOLD_BENCH=ON (libbenchmark-dev)")
     args = [str(exe), f"--benchmark_out={out}", "--benchmark_out_format=json"]
@@ -484,14 +488,13 @@ def run_benchmarks(out: Path, quick: bool) -> dict:
 
 def sync_probe(min_time: float = 0.1) -> dict | None:
     """The 2-member thread team's fork-join and barrier, microseconds (bench_engine BM_Team*):
-    they follow the cache line round trip between the vCPUs, which varies with the host."""
-    exe = Path(os.environ.get("BAGNOLD_BUILD", ROOT / "build")) / "bin" / "bench_engine"
+    they follow the cache line round trip between the vCPUs, which varies with the host.
+    None only when bench_engine was not built; a failing run raises."""
+    exe = bench_engine_exe()
     if not exe.exists():
         return None
     r = subprocess.run([str(exe), "--benchmark_filter=BM_Team", f"--benchmark_min_time={min_time}",
-                        "--benchmark_format=json"], capture_output=True, text=True)
-    if r.returncode != 0:
-        return None
+                        "--benchmark_format=json"], capture_output=True, text=True, check=True)
     by = {b["run_name"].split("/")[0]: b for b in json.loads(r.stdout)["benchmarks"]}
     return {"fork_join_us": by["BM_TeamForkJoin"]["real_time"], "barrier_us": by["BM_TeamBarrier"]["s_per_barrier"] * 1e6}
 

@@ -16,6 +16,7 @@ sys.path.insert(0, str(ROOT / "engine" / "bench"))
 report = importlib.import_module("report")
 pareto = importlib.import_module("pareto")
 rigid_limit = importlib.import_module("rigid_limit")
+run_bench = importlib.import_module("run_bench")
 
 LMP = pathlib.Path("/usr/bin/lmp")
 
@@ -100,7 +101,8 @@ def test_quick_report_writes_every_section(tmp_path, bagnold_exe):
     assert set(s["threads_2_over_1"]) == {"1000", "10000"}
     assert s["threads_2_over_1"]["1000"] > 0  # the quick scan has N = 1000 at the thread nu
     # the vCPU probe (both CPUs, every repetition) and the per-phase thread ratios
-    sync = s["cost_scaling"]["sync_probe"]  # None only without bench_engine
+    sync = s["cost_scaling"]["sync_probe"]
+    assert (sync is None) == (not run_bench.bench_engine_exe().exists())  # None only without bench_engine
     assert sync is None or (len(sync["fork_join_us"]) == len(sync["barrier_us"]) > 0
                             and all(0 < x < 1e4 for x in sync["fork_join_us"] + sync["barrier_us"]))
     probe = s["cost_scaling"]["vcpu_probe"]

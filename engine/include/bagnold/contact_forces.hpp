@@ -187,8 +187,7 @@ class ContactForces {
     }
     ensure_buffers(n, threads, nl.n_active());
     std::vector<ContactTally<D>> tallies(Measure ? threads : 0);
-    ThreadTeam& crew = thread_team(threads);
-    const int team = threads;
+    ThreadTeam& team = thread_team(threads);
     const auto job = [&](int t) {
       // Pairs in equal contiguous blocks (not rows: in a half list of randomly ordered slots the
       // first half of the rows holds three quarters of the pairs). Rows are ascending and
@@ -201,22 +200,22 @@ class ContactForces {
       // thread order: a sum fixed by the thread count. (Before, thread 1 buffered everything and
       // then added half the box's slots alone: 0.15 s of a 1.5 s forces phase, N = 10 000.)
       const std::size_t n_pairs = nl.n_active();
-      const std::size_t m_lo = block_begin(n_pairs, team, t), m_hi = block_begin(n_pairs, team, t + 1);
+      const std::size_t m_lo = block_begin(n_pairs, threads, t), m_hi = block_begin(n_pairs, threads, t + 1);
       const auto first_owner = [&](int s) -> std::size_t {
         if (s == 0) return 0;
-        const std::size_t m = block_begin(n_pairs, team, s);
+        const std::size_t m = block_begin(n_pairs, threads, s);
         return m < n_pairs ? nl.owner[nl.active[m]] : n;
       };
-      const std::size_t lo = first_owner(t), hi = t + 1 < team ? first_owner(t + 1) : n;
+      const std::size_t lo = first_owner(t), hi = t + 1 < threads ? first_owner(t + 1) : n;
       if (t == 0 && !Zeroed) clear(p.f.data(), kTorque ? p.tau.data() : nullptr, 0, n);
       RoutedSink<D> sink{p.f.data(), kTorque ? p.tau.data() : nullptr, force_buf_[t].data(),
                          kTorque ? torque_buf_[t].data() : nullptr, lo, hi - lo, touched_[t].data()};
       ContactTally<D>* my_tally = Measure ? &tallies[t] : nullptr;
-      if (!Zeroed) crew.barrier();  // p.f cleared before any thread adds to it
+      if (!Zeroed) team.barrier();  // p.f cleared before any thread adds to it
       pairs_in<Measure>(p, box, nl, dt, m_lo, m_hi, sink, my_tally, vel);
       n_touched_[t] = sink.n_touched;
-      crew.barrier();
-      for (int s = 0; s < team; ++s) {
+      team.barrier();
+      for (int s = 0; s < threads; ++s) {
         if (s == t) continue;
         Vec<D>* const fs = force_buf_[s].data();
         AngVec<D>* const ts = kTorque ? torque_buf_[s].data() : nullptr;
@@ -236,7 +235,7 @@ class ContactForces {
       // each particle's wall contacts touch only that particle: no buffers needed
       wall_rows<Measure>(p, dt, lo, hi, my_tally, vel);
     };
-    crew.run(job);
+    team.run(job);
     if constexpr (Measure) {
       if (tally) {
         for (const auto& tl : tallies) tally->merge(tl);

@@ -2,8 +2,8 @@
 // A fixed team of threads that runs one job on all of its members at a time, with a barrier.
 //
 // Why not OpenMP's parallel regions: measured on this project's 2-vCPU machine (PROFILE.md,
-// session 6), libgomp took 2.6-3.4 us per fork-join and 1.3-1.6 us per barrier, with a futex
-// system call on every one even while spinning, and LLVM's libomp 1.5 and 0.9 us; a 1000-sphere
+// session 6), libgomp took 2.5-3.4 us per fork-join and 1.2-1.6 us per barrier, with a futex
+// system call on every one even while spinning, and LLVM's libomp 1.5-2.2 and 0.84-1.0 us; a 1000-sphere
 // step takes ~6.5 us on one thread and opens two regions. This team's costs follow the cache line
 // round trip between the two vCPUs, which the host changes over minutes: with a ~0.45-0.5 us
 // round trip a fork-join costs 0.6-0.8 us and a barrier 0.3-0.5 us, with ~0.19 us 0.1-0.2 and
