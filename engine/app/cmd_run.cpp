@@ -2,14 +2,41 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
-#include <fstream>
+#include <new>
+#include <thread>
 
 #include "bagnold/run/run_scene.hpp"
 #include "bagnold/scene/strict_table.hpp"
 #include "commands.hpp"
+#include "output_paths.hpp"
 
 namespace bagnold::cli {
+
+namespace {
+
+/// More threads than cores only wait on each other (the team spins, then sleeps: thread_team.hpp);
+/// up to this many per core are accepted so that a run made on a larger machine can be repeated
+/// bit for bit (results depend on the thread count) on a smaller one, slowly.
+constexpr int kThreadsPerCore = 4;
+
+int checked_threads(int threads) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (threads > kThreadsPerCore * cores) {
+    throw SceneError(fmt::format("--threads {}: above the limit of {} x the {} cores of this machine ({}); more "
+                                 "threads than cores wait on each other and the run crawls",
+                                 threads, kThreadsPerCore, cores, kThreadsPerCore * cores));
+  }
+  if (threads > cores) {
+    fmt::print(stderr, "bagnold run: warning: --threads {} is more than the {} cores of this machine: the threads "
+                       "beyond them wait on each other (the results are those of {} threads)\n",
+               threads, cores, threads);
+  }
+  return threads;
+}
+
+}  // namespace
 
 void register_run(CLI::App& app) {
   struct Args {
@@ -49,7 +76,7 @@ void register_run(CLI::App& app) {
       RunOptions opt;
       opt.out_h5 = args->out;
       opt.summary_json = args->summary;
-      opt.threads = args->threads;
+      opt.threads = checked_threads(args->threads);
       opt.timing = args->timing;
       opt.progress = !args->quiet && isatty(STDERR_FILENO);
       opt.checkpoint = args->checkpoint;
@@ -58,12 +85,22 @@ void register_run(CLI::App& app) {
         throw SceneError(fmt::format("scene key `run.checkpoint_every` = {}: needs --checkpoint FILE",
                                      scene.checkpoint_every));
       }
+      if (scene.checkpoint_every == 0 && !opt.checkpoint.empty()) {
+        throw SceneError(fmt::format("--checkpoint `{}`: needs scene key `run.checkpoint_every` > 0 (steps between "
+                                     "checkpoints; it is 0, so no checkpoint would be written)",
+                                     opt.checkpoint));
+      }
+      check_run_files({{"scene", args->scene, false},
+                       {"--restart", opt.restart, false},
+                       {"--out", opt.out_h5, true},
+                       {"--summary", opt.summary_json, true},
+                       {"--checkpoint", opt.checkpoint, true}});
       const RunResult r = run_scene(scene, opt);
+      const std::string summary = r.summary.dump(2) + "\n";
       if (!args->summary.empty()) {
-        std::ofstream out(args->summary);
-        out << r.summary.dump(2) << '\n';
+        write_text_atomically(args->summary, summary);
       } else {
-        fmt::print("{}\n", r.summary.dump(2));
+        fmt::print("{}", summary);
       }
       if (!r.ok) {
         fmt::print(stderr, "bagnold run: stopped: {}\n", r.failure);
@@ -72,6 +109,10 @@ void register_run(CLI::App& app) {
     } catch (const SceneError& e) {
       fmt::print(stderr, "bagnold run: {}\n", e.what());
       std::exit(kBadInput);
+    } catch (const std::bad_alloc&) {
+      fmt::print(stderr, "bagnold run: out of memory: the scene needs more memory than this machine could give "
+                         "(lower particles.count, or raise measure.every for fewer stored samples)\n");
+      std::exit(kRuntimeFailure);
     } catch (const std::exception& e) {
       fmt::print(stderr, "bagnold run: {}\n", e.what());
       std::exit(kRuntimeFailure);

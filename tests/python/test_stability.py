@@ -125,10 +125,10 @@ def test_near_random_close_packing_packs_and_runs_or_refuses_clearly(bagnold_exe
         with h5py.File(out, "r") as f:
             assert np.all(np.isfinite(f["/timeseries/p_xy"][:])) and np.all(np.isfinite(f["/final/v"][:]))
     assert (r.returncode == 0) == (seed == 5)  # the outcome is deterministic for a seed
-    # random close packing is ~0.64: at 0.63 the packer gives up and says which key to change
+    # the packer's reach, not random close packing (~0.64), is the scene's limit: 0.63 is refused
     r, _, _ = run(bagnold_exe, tmp_path, SHEAR, "particles.solids_fraction=0.63", f"scene.seed={seed}", name="rcp")
     assert r.returncode == 2
-    assert "particles.solids_fraction" in r.stderr and "could not pack" in r.stderr
+    assert "particles.solids_fraction" in r.stderr and "(0, 0.62]" in r.stderr
 
 
 def test_very_high_shear_rate_depends_on_k_star_only(bagnold_exe, tmp_path):

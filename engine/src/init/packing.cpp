@@ -132,7 +132,7 @@ std::vector<Vec3> random_packing(const std::vector<double>& radii, const Box<3>&
       if (++sweeps > options.max_sweeps) {
         throw std::runtime_error(fmt::format(
             "could not pack {} particles at solids fraction {:.4f}: overlaps remain after {} sweeps "
-            "(reached radius scale {:.4f}); lower the solids fraction or raise the sweep budget",
+            "(reached radius scale {:.4f})",
             n, nu, options.max_sweeps, scale));
       }
       worst = push_apart(p, box, pairs, dx, stage_tol);

@@ -40,6 +40,17 @@ void write_checkpoint_group(H5File& h5, const std::string& group, const RunCheck
   h5.write_double_attribute(attrs, "step", static_cast<double>(cp.state.step));
   h5.write_double_attribute(attrs, "offset_unwrapped", cp.state.offset_unwrapped);
   h5.write_double_attribute(attrs, "history_doubles", static_cast<double>(cp.state.history_doubles));
+  const RunCounters& c = cp.counters;
+  h5.write_double_attribute(attrs, "run_threads", c.threads);
+  h5.write_double_attribute(attrs, "neighbour_builds", static_cast<double>(c.neighbour_builds));
+  h5.write_double_attribute(attrs, "neighbour_prunes", static_cast<double>(c.neighbour_prunes));
+  h5.write_double_attribute(attrs, "health_checks", static_cast<double>(c.health.checks));
+  h5.write_double_attribute(attrs, "health_warned_checks", static_cast<double>(c.health.warned_checks));
+  h5.write_double_attribute(attrs, "health_max_ratio", c.health.max_ratio);
+  h5.write_double_attribute(attrs, "health_max_step", static_cast<double>(c.health.max_step));
+  h5.write_double_attribute(attrs, "health_max_id_i", static_cast<double>(c.health.max_id_i));
+  h5.write_double_attribute(attrs, "health_max_id_j", static_cast<double>(c.health.max_id_j));
+  h5.write_double_attribute(attrs, "health_first_warn_step", static_cast<double>(c.health.first_warn_step));
   h5.write_dataset(g + "/particles/x", flatten(p.x), {n, 3});
   h5.write_dataset(g + "/particles/v", flatten(p.v), {n, 3});
   h5.write_dataset(g + "/particles/w", flatten(p.w), {n, 3});
@@ -86,6 +97,14 @@ RunCheckpoint read_run_checkpoint(const std::string& path, const std::string& gr
   cp.state.step = static_cast<std::int64_t>(h5.read_double_attribute(attrs, "step"));
   cp.state.offset_unwrapped = h5.read_double_attribute(attrs, "offset_unwrapped");
   cp.state.history_doubles = static_cast<std::size_t>(h5.read_double_attribute(attrs, "history_doubles"));
+  const auto count = [&](const char* name) { return static_cast<std::int64_t>(h5.read_double_attribute(attrs, name)); };
+  RunCounters& c = cp.counters;
+  c.threads = static_cast<int>(count("run_threads"));
+  c.neighbour_builds = count("neighbour_builds");
+  c.neighbour_prunes = count("neighbour_prunes");
+  c.health = {count("health_checks"),  count("health_warned_checks"), h5.read_double_attribute(attrs, "health_max_ratio"),
+              count("health_max_step"), count("health_max_id_i"),     count("health_max_id_j"),
+              count("health_first_warn_step")};
   const auto x = unflatten(h5.read_doubles(g + "/particles/x"));
   const auto v = unflatten(h5.read_doubles(g + "/particles/v"));
   const auto w = unflatten(h5.read_doubles(g + "/particles/w"));

@@ -6,15 +6,24 @@
 #include <vector>
 
 #include "bagnold/io/h5_file.hpp"
+#include "bagnold/run/health_check.hpp"
 #include "bagnold/run/shear_observables.hpp"
 #include "bagnold/simulation.hpp"
 
 namespace bagnold {
 
+/// The run's own counts up to the checkpoint, carried into the summary of a restarted run.
+struct RunCounters {
+  int threads = 1;  ///< results are bit-reproducible for a given thread count only
+  std::int64_t neighbour_builds = 0, neighbour_prunes = 0;
+  HealthCounts health;
+};
+
 struct RunCheckpoint {
   Checkpoint<3> state;
   std::vector<ShearSample> samples;
   std::string scene_toml;  ///< the resolved scene the run was started with
+  RunCounters counters;
 };
 
 void write_run_checkpoint(const std::string& path, const RunCheckpoint& cp);

@@ -18,11 +18,23 @@ namespace {
 
 Vec3 to_vec(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
 
+/// The mass of a sphere, refused as bad input (naming `key`) if double precision cannot hold it.
+double sphere_mass(double diameter, double density, const std::string& key) {
+  const double m = density * std::numbers::pi / 6.0 * diameter * diameter * diameter;
+  if (!std::isfinite(m) || !(m > 0.0) || !std::isfinite(diameter * diameter)) {
+    throw SceneError(fmt::format("scene keys `{0}.diameter` = {1:g} and `{0}.density` = {2:g}: the mass rho pi d^3 / 6 "
+                                 "= {3:g} is not a positive finite double; choose units that keep them moderate",
+                                 key, diameter, density, m));
+  }
+  return m;
+}
+
 InitialState explicit_state(const SceneConfig& sc) {
   InitialState st;
   st.box = Box<3>(to_vec(sc.box_lo), to_vec(sc.box_length), sc.periodic);
-  for (const auto& ps : sc.particle_list) {
-    const double m = ps.density * std::numbers::pi / 6.0 * ps.diameter * ps.diameter * ps.diameter;
+  for (std::size_t k = 0; k < sc.particle_list.size(); ++k) {
+    const auto& ps = sc.particle_list[k];
+    const double m = sphere_mass(ps.diameter, ps.density, fmt::format("particles.list[{}]", k));
     const std::size_t i = st.particles.add(to_vec(ps.position), to_vec(ps.velocity), 0.5 * ps.diameter, m, 0, ps.fixed);
     st.particles.w[i] = to_vec(ps.angular_velocity);
   }
@@ -80,6 +92,8 @@ InitialState make_initial_state(const SceneConfig& sc, int threads) {
   std::vector<std::int32_t> species;
   double solid = 0.0;
   for (std::size_t s = 0; s < sc.species.size(); ++s) {
+    sphere_mass(sc.species[s].diameter, sc.species[s].density,
+                sc.species.size() == 1 ? std::string("particles") : fmt::format("particles.species[{}]", s));
     for (std::int64_t k = 0; k < sc.species[s].count; ++k) {
       const double r = 0.5 * sc.species[s].diameter;
       radii.push_back(r);
@@ -90,6 +104,11 @@ InitialState make_initial_state(const SceneConfig& sc, int threads) {
   const double volume = solid / sc.solids_fraction;
   const double a = std::cbrt(volume / (sc.aspect[0] * sc.aspect[1] * sc.aspect[2]));
   const Vec3 length(a * sc.aspect[0], a * sc.aspect[1], a * sc.aspect[2]);
+  if (!(length.minCoeff() > 0.0) || !std::isfinite(length.prod())) {
+    throw SceneError(fmt::format("scene keys `particles.diameter` and `box.aspect`: the box sides [{:g}, {:g}, {:g}] "
+                                 "are not positive finite doubles; choose units that keep them moderate",
+                                 length[0], length[1], length[2]));
+  }
   InitialState st;
   st.box = Box<3>(-0.5 * length, length, {true, true, true});
   if (sc.sheared()) st.box.set_shear_rate(sc.shear_rate);
@@ -98,7 +117,10 @@ InitialState make_initial_state(const SceneConfig& sc, int threads) {
   try {
     x = random_packing(radii, st.box, sc.seed);
   } catch (const std::exception& e) {
-    throw SceneError(fmt::format("scene key `particles.solids_fraction` = {}: {}", sc.solids_fraction, e.what()));
+    throw SceneError(fmt::format("scene key `particles.solids_fraction` = {}: {}; the random packer reaches 0.61 "
+                                 "for every size and seed tried and 0.62 for most (tests/python/test_stability.py): "
+                                 "lower it or try another scene.seed",
+                                 sc.solids_fraction, e.what()));
   }
 
   if (resolved_order(sc, threads) == "layers") order_by_layers(st.box, 2.0 * *std::max_element(radii.begin(), radii.end()), x, radii, species);

@@ -18,6 +18,7 @@
 #include "checkpoint_io.hpp"
 #include "initial_state.hpp"
 #include "laws_from_scene.hpp"
+#include "run_plan.hpp"
 
 namespace bagnold {
 
@@ -68,43 +69,48 @@ double drive_energy(const Sim& sim) {
 }
 
 template <class Normal, class Tangential>
-RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st, const Laws& laws,
+RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st, const Laws& laws, const RunPlan& plan,
                    const Normal& normal, const Tangential& tangential) {
   const double d = sc.reference_diameter();
   const double rho = sc.reference_density();
-  const double dt = sc.dt ? *sc.dt : laws.contact_time / sc.steps_per_collision;
-  if (dt > laws.contact_time / 5.0 && !sc.allow_unsafe_dt) {
-    throw SceneError(fmt::format(
-        "scene key `run.dt` = {:g}: larger than t_c/5 = {:g} (t_c = {:g} for the stiffest pair): a "
-        "collision would be resolved by fewer than 5 steps",
-        dt, laws.contact_time / 5.0, laws.contact_time));
-  }
-  if (dt > laws.contact_time) {
-    throw SceneError(fmt::format(
-        "scene key `run.dt` = {:g}: larger than t_c = {:g} (the stiffest pair), refused even with "
-        "run.allow_unsafe_dt: a collision would fall between two steps",
-        dt, laws.contact_time));
-  }
+  const double dt = plan.dt;
   ShearScales scales;
   if (sc.sheared()) {
     scales = {rho * d * d * sc.shear_rate * sc.shear_rate, d * d * sc.shear_rate * sc.shear_rate, d, sc.shear_rate};
   } else {
     scales = {1.0, 1.0, d, 0.0};
   }
-  const double run_time = sc.sheared() ? sc.strain / sc.shear_rate : sc.time;
-  const auto total_steps = static_cast<std::int64_t>(std::ceil(run_time / dt - 1e-9));
+  const std::int64_t total_steps = plan.total_steps;
 
   using Sim = Simulation<3, Normal, Tangential>;
   std::unique_ptr<Sim> sim_ptr;
   std::vector<ShearSample> samples;
   samples.reserve(static_cast<std::size_t>(total_steps / sc.sample_every + 1));
+  RunCounters before;  // counted up to the checkpoint a restarted run continues from
   if (!opt.restart.empty()) {
-    RunCheckpoint cp = read_run_checkpoint(opt.restart);
+    RunCheckpoint cp;
+    try {
+      cp = read_run_checkpoint(opt.restart);
+    } catch (const std::exception& e) {
+      throw SceneError(fmt::format("--restart `{}`: not a checkpoint of this engine ({})", opt.restart, e.what()));
+    }
     if (cp.scene_toml != sc.resolved_toml) {
       throw SceneError(fmt::format("--restart `{}`: the checkpoint belongs to a different scene (the resolved "
                                    "scene text differs); restart with the scene and --set options it was started with",
                                    opt.restart));
     }
+    if (cp.counters.threads != opt.threads) {
+      throw SceneError(fmt::format("--restart `{}`: the checkpoint was written by a run on {} threads, this one has "
+                                   "--threads {}; a run is bit-reproducible for a given thread count only, so "
+                                   "restart with --threads {}",
+                                   opt.restart, cp.counters.threads, opt.threads, cp.counters.threads));
+    }
+    if (cp.state.step >= total_steps) {
+      throw SceneError(fmt::format("--restart `{}`: the checkpoint is at step {}, the scene's run ends at step {}: "
+                                   "nothing is left to run",
+                                   opt.restart, cp.state.step, total_steps));
+    }
+    before = cp.counters;
     sim_ptr = std::make_unique<Sim>(RestoreTag{}, cp.state, st.box, normal, tangential, dt, sc.skin * d,
                                     st.gravity, st.walls);
     samples = std::move(cp.samples);
@@ -128,11 +134,8 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
     series = std::make_unique<H5TimeSeries>(*h5, "/timeseries", cols);
     for (const auto& old : samples) series->append(old.values);  // restored samples first
   }
-  std::vector<std::string> warnings;
-  if (dt > laws.contact_time / 5.0) {
-    warnings.push_back(fmt::format("run.allow_unsafe_dt: dt/t_c = {:.3g} is above the safe 1/5 (stability "
-                                   "studies only; results are not trustworthy)", dt / laws.contact_time));
-  }
+  std::vector<std::string> warnings = plan.warnings;
+  for (const auto& w : warnings) fmt::print(stderr, "bagnold run: warning: {}\n", w);
   HealthLimits limits;
   limits.max_overlap = sc.max_overlap;
   limits.warn_overlap = sc.warn_overlap;
@@ -142,6 +145,12 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   limits.contact_time = laws.contact_time;
   limits.impact_speed = laws.impact_speed;
   HealthMonitor health(limits);
+  health.resume(before.health);
+  const auto counters = [&] {
+    return RunCounters{opt.threads, before.neighbour_builds + static_cast<std::int64_t>(sim.neighbours().n_builds()),
+                       before.neighbour_prunes + static_cast<std::int64_t>(sim.neighbours().n_prunes()),
+                       health.counts()};
+  };
   health.set_initial_energy(scan_state(sim.particles(), sim.box()).kinetic_energy);
   // The state at the last check that passed is what a stopped run writes as its last good state.
   // Copying it at every check cost ~3 % of a 1000-sphere run (perf, nu 0.5, checks every 20
@@ -195,7 +204,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
         sim.step();
       }
       if (s % 1024 == 0) progress.update(static_cast<double>(s));
-      if (save) write_run_checkpoint(opt.checkpoint, {snapshot, samples, sc.resolved_toml});
+      if (save) write_run_checkpoint(opt.checkpoint, {snapshot, samples, sc.resolved_toml, counters()});
     }
   } catch (const SimulationFailure& e) {
     result.ok = false;
@@ -232,8 +241,9 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   if (!sc.explicit_particles()) js["particle_order"] = resolved_order(sc, opt.threads);
   js["wall_s"] = wall;
   js["particle_steps_per_s"] = wall > 0 ? static_cast<double>(n) * steps_done / wall : 0.0;
-  js["neighbour_builds"] = sim.neighbours().n_builds();
-  js["neighbour_prunes"] = sim.neighbours().n_prunes();  // builds included (each ends with one)
+  // a restarted run counts from the start of the run, the rebuild on restart included
+  js["neighbour_builds"] = counters().neighbour_builds;
+  js["neighbour_prunes"] = counters().neighbour_prunes;  // builds included (each ends with one)
   if (opt.timing) {
     const double timed = timing.integrate + timing.neighbour_build + timing.neighbour_prune + timing.forces + checks_s;
     js["timing_s"] = {{"integrate", timing.integrate},
@@ -299,7 +309,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
     series.reset();
     write_final_state(*h5, final_p, final_time, final_offset, final_step);
     if (stop) {
-      write_checkpoint_group(*h5, "/last_good", {last_good, samples, sc.resolved_toml});
+      write_checkpoint_group(*h5, "/last_good", {last_good, samples, sc.resolved_toml, counters()});
       h5->write_string_attribute("/failure", "kind", to_string(stop->stop));
       h5->write_string_attribute("/failure", "message", stop->message);
       h5->write_double_attribute("/failure", "step", static_cast<double>(stop->step));
@@ -320,7 +330,9 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
 }  // namespace
 
 RunResult run_scene(const SceneConfig& sc, const RunOptions& opt) {
+  check_particle_memory(sc);
   InitialState st = make_initial_state(sc, opt.threads);
+  if (sc.explicit_particles()) check_explicit_state(sc, st);
   // Characteristic impact speed for speed-dependent contact times: the relative streaming speed
   // across a sheared cell; for explicit scenes twice the fastest particle (head-on partners) or
   // the speed of a fall through the box under gravity, whichever is larger.
@@ -335,9 +347,10 @@ RunResult run_scene(const SceneConfig& sc, const RunOptions& opt) {
   }
   v_char = std::max(v_char, 1e-12);
   const Laws laws = make_laws(sc, v_char);
+  const RunPlan plan = make_run_plan(sc, st, laws, opt.threads);
   return std::visit(
       [&](const auto& normal, const auto& tangential) {
-        return run_loop(sc, opt, std::move(st), laws, normal, tangential);
+        return run_loop(sc, opt, std::move(st), laws, plan, normal, tangential);
       },
       laws.normal, laws.tangential);
 }

@@ -200,17 +200,27 @@ SceneConfig parse_scene(const std::string& toml_text, const std::vector<std::str
     }
   }
   if (!c.explicit_particles()) {
-    c.solids_fraction = parts.number_in("solids_fraction", 0.0, 0.64, std::nullopt, true, false);
+    // The random packer's reach (init/packing.hpp), not random close packing (~0.64): measured
+    // over 64-4000 spheres and 4 seeds each, 0.61 packs every time, 0.62 in 15 of 16, 0.63 rarely.
+    c.solids_fraction = parts.number_in("solids_fraction", 0.0, 0.62, std::nullopt, true, false);
     c.velocity_fluctuation = parts.number_in("velocity_fluctuation", 0.0, kInf, 0.5);
     c.order = parts.choice("order", {"auto", "packing", "layers"}, "auto");
   }
-  parts.reject_unknown();
+  if (c.explicit_particles()) {
+    const std::string needs = "box.boundary = \"explicit\" takes every particle from [[particles.list]]";
+    parts.reject_unknown({{"count", needs}, {"diameter", needs}, {"density", needs}, {"species", needs},
+                          {"solids_fraction", needs}, {"velocity_fluctuation", needs}, {"order", needs}});
+  } else {
+    const std::string per_species = "with [[particles.species]] each species gives its own count, diameter and density";
+    parts.reject_unknown({{"count", per_species}, {"diameter", per_species}, {"density", per_species},
+                          {"list", fmt::format("needs box.boundary = \"explicit\" (here \"{}\")", c.boundary)}});
+  }
 
   const auto aspect = c.explicit_particles() ? std::vector<double>{1.0, 1.0, 1.0}
                                              : box.numbers("aspect", 3, std::vector<double>{1.0, 1.0, 1.0});
   for (int d = 0; d < 3; ++d) {
-    if (!(aspect[d] > 0.0)) {
-      throw SceneError(fmt::format("scene key `box.aspect` = [{}, {}, {}]: every side must be positive",
+    if (!(aspect[d] > 0.0) || !std::isfinite(aspect[d])) {
+      throw SceneError(fmt::format("scene key `box.aspect` = [{}, {}, {}]: every side must be positive and finite",
                                    aspect[0], aspect[1], aspect[2]));
     }
     c.aspect[d] = aspect[d];
@@ -218,7 +228,16 @@ SceneConfig parse_scene(const std::string& toml_text, const std::vector<std::str
   if (c.sheared()) {
     c.shear_rate = box.number_in("shear_rate", 0.0, kInf, 1.0, true, true);
   }
-  box.reject_unknown();
+  {
+    const std::string here = fmt::format(" (here \"{}\")", c.boundary);
+    const std::string explicit_box = "needs box.boundary = \"explicit\"" + here +
+                                     "; a generated packing sizes its box from particles.solids_fraction and box.aspect";
+    box.reject_unknown({{"shear_rate", "needs box.boundary = \"lees_edwards\"" + here},
+                        {"lo", explicit_box},
+                        {"length", explicit_box},
+                        {"periodic", explicit_box},
+                        {"aspect", "an explicit box is given by box.lo and box.length"}});
+  }
 
   const double d = c.reference_diameter();
   const double rho = c.reference_density();
@@ -258,7 +277,10 @@ SceneConfig parse_scene(const std::string& toml_text, const std::vector<std::str
   k.tangential = ct.choice("tangential", {"none", "spring", "mindlin_deresiewicz"}, "none");
   if (k.tangential == "spring") {
     k.friction = ct.number_in("friction", 0.0, kInf, std::nullopt);
-    k.tangential_stiffness_ratio = ct.number_in("tangential_stiffness_ratio", 0.0, kInf, 2.0 / 7.0, true, false);
+    // with hertz the spring's stiffness is Mindlin's 8 G* a (laws_from_scene.cpp), not a ratio
+    if (k.normal != "hertz") {
+      k.tangential_stiffness_ratio = ct.number_in("tangential_stiffness_ratio", 0.0, kInf, 2.0 / 7.0, true, false);
+    }
   }
   if (k.tangential == "mindlin_deresiewicz") {
     // Its stiffness 8 G* a (contact/mindlin_deresiewicz.hpp) needs the Hertz contact radius and
@@ -271,7 +293,24 @@ SceneConfig parse_scene(const std::string& toml_text, const std::vector<std::str
     }
     k.friction = ct.number_in("friction", 0.0, kInf, std::nullopt);
   }
-  ct.reject_unknown();
+  {
+    const std::string normal_here = fmt::format(" (here \"{}\")", k.normal);
+    const std::string hertz_stiffness =
+        "the hertz law takes its stiffness from contact.youngs_modulus and contact.poisson_ratio";
+    ct.reject_unknown({{"friction", fmt::format("needs contact.tangential = \"spring\" or \"mindlin_deresiewicz\" "
+                                                "(here \"{}\": smooth spheres)", k.tangential)},
+                       {"tangential_stiffness_ratio",
+                        k.normal == "hertz"
+                            ? std::string("with contact.normal = \"hertz\" the tangential spring's stiffness is "
+                                          "Mindlin's 8 G* a, from youngs_modulus and poisson_ratio")
+                            : fmt::format("needs contact.tangential = \"spring\" (here \"{}\")", k.tangential)},
+                       {"k_star", hertz_stiffness},
+                       {"stiffness", hertz_stiffness},
+                       {"youngs_modulus", "needs contact.normal = \"hertz\"" + normal_here},
+                       {"poisson_ratio", "needs contact.normal = \"hertz\"" + normal_here},
+                       {"reference_speed", "needs contact.normal = \"walton_braun\"" + normal_here},
+                       {"limit_damping", "only the linear and hertz laws have a dashpot to limit" + normal_here}});
+  }
 
   StrictTable run = top.table("run");
   if (c.sheared()) {
@@ -282,25 +321,42 @@ SceneConfig parse_scene(const std::string& toml_text, const std::vector<std::str
   // Stability studies need time steps beyond the safe range; nothing else should ask for them.
   c.allow_unsafe_dt = run.boolean("allow_unsafe_dt", false);
   c.steps_per_collision = run.number_in("steps_per_collision", c.allow_unsafe_dt ? 1.0 : 5.0, 1e6, 50.0);
-  if (run.has("dt")) c.dt = run.number_in("dt", 0.0, kInf, std::nullopt, true, true);
+  if (run.has("dt")) {
+    if (run.has("steps_per_collision")) {
+      throw SceneError("scene keys `run.dt` and `run.steps_per_collision`: give one of them (dt = t_c / "
+                       "steps_per_collision), not both");
+    }
+    c.dt = run.number_in("dt", 0.0, kInf, std::nullopt, true, true);
+  }
   c.skin = run.number_in("skin", 0.0, 1.0, 0.1, true, false);
   c.max_overlap = run.number_in("max_overlap", 0.0, 0.5, 0.1, true, false);
   c.warn_overlap = run.number_in("warn_overlap", 0.0, 0.5, 0.02, true, false);
+  if (c.warn_overlap > c.max_overlap) {
+    throw SceneError(fmt::format("scene key `run.warn_overlap` = {:g}: above run.max_overlap = {:g}, so it could never "
+                                 "warn (a run stops at max_overlap)",
+                                 c.warn_overlap, c.max_overlap));
+  }
   c.check_every = run.integer_in("check_every", 1, 1'000'000'000, 20);
   c.checkpoint_every = run.integer_in("checkpoint_every", 0, std::numeric_limits<std::int64_t>::max(), 0);
-  run.reject_unknown();
+  run.reject_unknown({{"time", "a sheared scene gives its length as run.strain"},
+                      {"strain", "needs a shear rate (box.boundary = \"lees_edwards\"); this scene gives run.time"}});
 
   StrictTable meas = top.table("measure", false);
   c.sample_every = meas.integer_in("every", 1, 1'000'000'000, 20);
   c.transient = meas.number_in(c.sheared() ? "transient_strain" : "transient_time", 0.0, kInf, 0.0);
-  meas.reject_unknown();
+  meas.reject_unknown({{"transient_time", "a sheared scene gives its transient as measure.transient_strain"},
+                       {"transient_strain", "needs a shear rate (box.boundary = \"lees_edwards\"); this scene "
+                                            "gives measure.transient_time"}});
   const double length = c.sheared() ? c.strain : c.time;
   if (c.transient >= length) {
     throw SceneError(fmt::format("scene key `measure.{}` = {}: must be less than the run length {}",
                                  c.sheared() ? "transient_strain" : "transient_time", c.transient, length));
   }
 
-  top.reject_unknown();
+  const std::string walls_need = fmt::format(
+      "walls and gravity need box.boundary = \"explicit\" for now (here \"{}\": a generated packing fills a "
+      "fully periodic box)", c.boundary);
+  top.reject_unknown({{"wall", walls_need}, {"body", walls_need}});
   return c;
 }
 

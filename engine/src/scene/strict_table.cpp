@@ -160,22 +160,27 @@ std::vector<StrictTable> StrictTable::tables(const std::string& key) {
   std::vector<StrictTable> out;
   if (!n) return out;
   const toml::array* a = n->as_array();
-  if (!a || !a->is_array_of_tables()) fail(key, describe(*n), "must be an array of tables ([[...]])");
+  // an empty array is an array of no tables: the caller says whether it needs entries
+  if (!a || (!a->empty() && !a->is_array_of_tables())) fail(key, describe(*n), "must be an array of tables ([[...]])");
   for (std::size_t k = 0; k < a->size(); ++k) {
     out.emplace_back(a->get(k)->as_table(), fmt::format("{}[{}]", name(key), k));
   }
   return out;
 }
 
-void StrictTable::reject_unknown() const {
+void StrictTable::reject_unknown(const std::vector<std::pair<std::string, std::string>>& misplaced) const {
   if (!table_) return;
   for (const auto& [k, v] : *table_) {
     const std::string key(k.str());
-    if (!used_.count(key)) {
-      throw SceneError(fmt::format("scene key `{}` = {}: unknown key (check the spelling; "
-                                   "see ARCHITECTURE.md, scene format)",
-                                   name(key), describe(v)));
+    if (used_.count(key)) continue;
+    for (const auto& [known, needs] : misplaced) {
+      if (known == key) {
+        throw SceneError(fmt::format("scene key `{}` = {}: not used in this scene: {}", name(key), describe(v), needs));
+      }
     }
+    throw SceneError(fmt::format("scene key `{}` = {}: unknown key (check the spelling; "
+                                 "every key: engine/docs/scene_reference.md)",
+                                 name(key), describe(v)));
   }
 }
 

@@ -104,6 +104,14 @@ struct HealthVerdict {
   bool ok() const { return stop == HealthStop::none; }
 };
 
+/// What a HealthMonitor has counted: written into checkpoints, so that a restarted run's summary
+/// counts the whole run, not only its resumed part.
+struct HealthCounts {
+  std::int64_t checks = 0, warned_checks = 0;
+  double max_ratio = 0.0;
+  std::int64_t max_step = 0, max_id_i = -1, max_id_j = -1, first_warn_step = -1;
+};
+
 class HealthMonitor {
  public:
   explicit HealthMonitor(HealthLimits limits) : lim_(limits) {}
@@ -156,6 +164,19 @@ class HealthMonitor {
   std::int64_t checks() const { return checks_; }
   std::int64_t checks_above_warning() const { return warned_checks_; }
   double energy_floor() const { return floor_; }
+  HealthCounts counts() const {
+    return {checks_, warned_checks_, max_ratio_, max_step_, max_id_i_, max_id_j_, first_warn_step_};
+  }
+  /// Continue counting from a checkpoint's counts (the one-time stderr warning stays said).
+  void resume(const HealthCounts& c) {
+    checks_ = c.checks;
+    warned_checks_ = c.warned_checks;
+    max_ratio_ = c.max_ratio;
+    max_step_ = c.max_step;
+    max_id_i_ = c.max_id_i;
+    max_id_j_ = c.max_id_j;
+    first_warn_step_ = c.first_warn_step;
+  }
 
  private:
   HealthVerdict non_finite(std::int64_t step, const PairFacts& f) const;

@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bagnold {
@@ -42,7 +43,10 @@ class StrictTable {
   std::vector<StrictTable> tables(const std::string& key);
 
   /// Throws if the table holds a key that was never read (call after reading everything).
-  void reject_unknown() const;
+  /// `misplaced` names real keys that this scene does not use, each with what it needs (e.g.
+  /// {"friction", "needs contact.tangential = \"spring\" ..."}): a key found there is reported
+  /// with that reason instead of as a misspelling.
+  void reject_unknown(const std::vector<std::pair<std::string, std::string>>& misplaced = {}) const;
 
   std::string name(const std::string& key) const;
 

@@ -1,0 +1,138 @@
+#!/usr/bin/python3
+"""Do two `bagnold` binaries give the same results bit for bit?
+
+Runs every point of every experiment's chosen profile (default: quick) and a few scenes of its
+own (walls, gravity, fixed particles, two threads) with both binaries, and compares the final
+x, v, w and the summary's steady values exactly. A refactor that promises unchanged results
+proves it with this:
+
+    engine/scripts/compare_engines.py OLD/bin/bagnold build/bin/bagnold [--profile quick] [--jobs 2]
+
+Exit 0 when every scene agrees bit for bit, 1 otherwise (each difference is listed).
+"""
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "engine" / "python"))
+from bagnold_pipeline import config, sweep  # noqa: E402
+
+# Scenes the experiments do not cover: plane walls, gravity, fixed particles, an open axis.
+PILE = """
+[scene]
+name = "gravity pile on a wall over fixed spheres"
+[particles]
+{particles}
+[box]
+boundary = "explicit"
+lo = [0.0, 0.0, 0.0]
+length = [6.0, 12.0, 6.0]
+periodic = [true, false, true]
+[[wall]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+[body]
+gravity = [0.3, -1.0, 0.0]
+[contact]
+normal = "linear"
+restitution = 0.7
+stiffness = 2.0e4
+tangential = "spring"
+friction = 0.4
+[run]
+time = 4.0
+[measure]
+every = 50
+"""
+
+
+def pile_scene() -> str:
+    rows = []
+    for i in range(6):          # a base of fixed spheres
+        for k in range(6):
+            rows.append(f"[[particles.list]]\nposition = [{i + 0.5}, 0.5, {k + 0.5}]\ndiameter = 1.0\n"
+                        "density = 1.0\nfixed = true")
+    rng = np.random.default_rng(3)
+    for layer in range(4):      # loose free spheres above it
+        for i in range(3):
+            for k in range(3):
+                x = [2.0 * i + 1.0 + 0.2 * rng.uniform(), 2.0 + 2.0 * layer, 2.0 * k + 1.0]
+                rows.append(f"[[particles.list]]\nposition = [{x[0]!r}, {x[1]!r}, {x[2]!r}]\ndiameter = 1.0\n"
+                            "density = 1.0")
+    return PILE.replace("[particles]\n{particles}\n", "\n".join(rows) + "\n")
+
+
+def scenes(profile: str) -> list[tuple[str, str, list[str]]]:
+    """(name, scene text, extra arguments) for every scene to compare."""
+    out = []
+    for path in config.discover(ROOT / "experiments"):
+        exp = config.load(path)
+        for p in sweep.resolve(exp, profile):
+            out.append((f"{exp.name}/{p.id}", p.text, []))
+    pile = pile_scene()
+    out.append(("own/pile", pile, []))
+    out.append(("own/pile-2-threads", pile, ["--threads", "2"]))
+    sheared = next(t for n, t, _ in out if n.startswith("fig4"))  # frictional, sheared
+    out.append(("own/fig4-first-point-2-threads", sheared, ["--threads", "2"]))
+    return out
+
+
+def run(exe: str, work: pathlib.Path, text: str, args: list[str]) -> tuple[int, dict, dict]:
+    work.mkdir(parents=True)
+    (work / "scene.toml").write_text(text)
+    r = subprocess.run([exe, "run", work / "scene.toml", "--out", work / "o.h5", "--summary", work / "s.json",
+                        "--quiet", *args], capture_output=True, text=True)
+    final = {}
+    if (work / "o.h5").exists():
+        with h5py.File(work / "o.h5", "r") as f:
+            final = {k: f["final"][k][:] for k in ("x", "v", "w") if "final" in f}
+    summary = json.loads((work / "s.json").read_text()) if (work / "s.json").exists() else {}
+    return r.returncode, final, summary
+
+
+def compare(name: str, text: str, args: list[str], old: str, new: str, tmp: pathlib.Path) -> list[str]:
+    safe = "".join(c if c.isalnum() else "_" for c in name)
+    a = run(old, tmp / safe / "old", text, args)
+    b = run(new, tmp / safe / "new", text, args)
+    diffs = []
+    if a[0] != b[0]:
+        diffs.append(f"exit code {a[0]} vs {b[0]}")
+    for k in ("x", "v", "w"):
+        if k in a[1] and (k not in b[1] or not np.array_equal(a[1][k], b[1][k])):
+            diffs.append(f"final {k} differs")
+    if a[2].get("steady") != b[2].get("steady"):
+        diffs.append("summary steady values differ")
+    return diffs
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("old")
+    ap.add_argument("new")
+    ap.add_argument("--profile", default="quick")
+    ap.add_argument("--jobs", type=int, default=2)
+    args = ap.parse_args()
+    todo = scenes(args.profile)
+    bad = 0
+    with tempfile.TemporaryDirectory() as tmp, concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        futures = {pool.submit(compare, n, t, a, args.old, args.new, pathlib.Path(tmp)): n for n, t, a in todo}
+        for fut in concurrent.futures.as_completed(futures):
+            diffs = fut.result()
+            bad += bool(diffs)
+            print(f"{'DIFFERS' if diffs else 'same   '} {futures[fut]}{': ' + '; '.join(diffs) if diffs else ''}")
+    print(f"{len(todo) - bad} of {len(todo)} scenes bit-identical")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

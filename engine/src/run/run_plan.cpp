@@ -1,0 +1,224 @@
+#include "run_plan.hpp"
+
+#include <fmt/core.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "bagnold/run/shear_observables.hpp"
+#include "bagnold/scene/strict_table.hpp"
+
+namespace bagnold {
+
+namespace {
+
+/// Memory per particle of a run, an upper estimate: the particle arrays (~200 B), a half Verlet
+/// list of ~8 pairs with images and history (~300 B), cells, thread buffers and the packer's
+/// scratch. Used only to refuse counts that cannot fit, never to size anything.
+constexpr double kBytesPerParticle = 1024.0;
+
+/// The largest step count: steps are counted in int64 and compared with step times in double,
+/// which is exact up to 2^53.
+constexpr double kMaxSteps = 9007199254740992.0;  // 2^53
+
+double memory_available() {
+  const double pages = static_cast<double>(sysconf(_SC_PHYS_PAGES));
+  const double page = static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  double bytes = pages > 0 && page > 0 ? pages * page : std::numeric_limits<double>::infinity();
+  rlimit lim{};
+  if (getrlimit(RLIMIT_AS, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY) {
+    bytes = std::min(bytes, static_cast<double>(lim.rlim_cur));
+  }
+  return bytes;
+}
+
+std::string length_key(const SceneConfig& sc) { return sc.sheared() ? "run.strain" : "run.time"; }
+double length_value(const SceneConfig& sc) { return sc.sheared() ? sc.strain : sc.time; }
+
+bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
+
+}  // namespace
+
+void check_particle_memory(const SceneConfig& sc) {
+  const double need = kBytesPerParticle * static_cast<double>(sc.total_count());
+  const double have = memory_available();
+  if (need > have) {
+    throw SceneError(fmt::format("scene key `particles.count` (total {}): needs about {:.3g} GB, more than the "
+                                 "{:.3g} GB this process can have",
+                                 sc.total_count(), need / 1e9, have / 1e9));
+  }
+}
+
+RunPlan make_run_plan(const SceneConfig& sc, const InitialState& st, const Laws& laws, int threads) {
+  RunPlan plan;
+  const double t_c = laws.contact_time;
+  if (!positive_finite(t_c)) {
+    throw SceneError(fmt::format(
+        "scene table [contact]: the contact time t_c = {:g} of the stiffest pair is not a positive finite number "
+        "(it follows from the stiffness ({}), the particles' diameters and densities{}): some of them are too "
+        "extreme for double precision",
+        t_c, sc.contact.normal == "hertz" ? "contact.youngs_modulus" : "contact.stiffness or contact.k_star",
+        sc.sheared() ? " and box.shear_rate" : ""));
+  }
+  plan.dt = sc.dt ? *sc.dt : t_c / sc.steps_per_collision;
+  if (plan.dt > t_c / 5.0 && !sc.allow_unsafe_dt) {
+    throw SceneError(fmt::format(
+        "scene key `run.dt` = {:g}: larger than t_c/5 = {:g} (t_c = {:g} for the stiffest pair): a "
+        "collision would be resolved by fewer than 5 steps",
+        plan.dt, t_c / 5.0, t_c));
+  }
+  if (plan.dt > t_c) {
+    throw SceneError(fmt::format(
+        "scene key `run.dt` = {:g}: larger than t_c = {:g} (the stiffest pair), refused even with "
+        "run.allow_unsafe_dt: a collision would fall between two steps",
+        plan.dt, t_c));
+  }
+  if (plan.dt > t_c / 5.0) {
+    plan.warnings.push_back(fmt::format("run.allow_unsafe_dt: dt/t_c = {:.3g} is above the safe 1/5 (stability "
+                                        "studies only; results are not trustworthy)",
+                                        plan.dt / t_c));
+  }
+  if (!positive_finite(plan.dt)) {
+    throw SceneError(fmt::format("scene key `run.dt`: the time step {:g} is not a positive finite number", plan.dt));
+  }
+
+  plan.run_time = sc.sheared() ? sc.strain / sc.shear_rate : sc.time;
+  // A run covers at least the time asked for: the step count is rounded up (1e-9 forgives the
+  // rounding of a length given as a whole number of steps).
+  const double steps = plan.run_time / plan.dt;
+  if (!(steps > 1e-9)) {
+    throw SceneError(fmt::format("scene key `{}` = {:g}: a billionth of a time step or less (dt = {:g}, run time "
+                                 "{:g}): the run would take no step",
+                                 length_key(sc), length_value(sc), plan.dt, plan.run_time));
+  }
+  if (!(steps <= kMaxSteps)) {
+    throw SceneError(fmt::format("scene key `{}` = {:g}: {:.3g} steps of dt = {:g}, more than the 2^53 a run can "
+                                 "count exactly",
+                                 length_key(sc), length_value(sc), steps, plan.dt));
+  }
+  plan.total_steps = static_cast<std::int64_t>(std::ceil(steps - 1e-9));
+
+  // Samples fall on steps k * every; the steady state keeps those at or after the transient.
+  const std::int64_t every = sc.sample_every;
+  const std::int64_t samples = plan.total_steps / every;
+  const double step_axis = plan.dt * (sc.sheared() ? sc.shear_rate : 1.0);  // strain or time per step
+  const double first_kept = std::max(1.0, std::ceil(sc.transient / (static_cast<double>(every) * step_axis) - 1e-9));
+  plan.steady_samples = std::max<std::int64_t>(0, samples - static_cast<std::int64_t>(std::min(first_kept, 9e18)) + 1);
+  if (plan.steady_samples < 2) {
+    // A short run (a look at the initial state, a time-step study, a run the health check is
+    // meant to stop) is still a run: it is told, in the summary and on stderr, that it has no
+    // steady values, and why.
+    plan.warnings.push_back(fmt::format(
+        "the summary's steady table is empty: the run's {} steps give {} samples (measure.every = {}), {} of "
+        "them after the transient (measure.{} = {:g}), and steady values need at least 2",
+        plan.total_steps, samples, every, plan.steady_samples, sc.sheared() ? "transient_strain" : "transient_time",
+        sc.transient));
+  }
+  const double sample_bytes = static_cast<double>(samples + 1) * sizeof(ShearSample);
+  const double particle_bytes = kBytesPerParticle * static_cast<double>(st.particles.size());
+  if (sample_bytes + particle_bytes > memory_available()) {
+    throw SceneError(fmt::format("scene key `measure.every` = {}: {} samples of the run (`{}` = {:g}) need {:.3g} GB "
+                                 "in memory, more than this process can have; sample less often",
+                                 every, samples, length_key(sc), length_value(sc), sample_bytes / 1e9));
+  }
+
+  const auto& p = st.particles;
+  double kinetic = 0.0, fastest = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!positive_finite(p.mass[i])) {
+      throw SceneError(fmt::format("particle id {}: mass {:g} is not a positive finite number (from its diameter "
+                                   "and density)",
+                                   p.id[i], p.mass[i]));
+    }
+    kinetic += 0.5 * p.mass[i] * p.v[i].squaredNorm();
+    fastest = std::max(fastest, p.v[i].norm());
+  }
+  if (!std::isfinite(kinetic) || !std::isfinite(fastest * plan.dt)) {
+    throw SceneError(fmt::format("the initial kinetic energy ({:g}) is not finite: {}", kinetic,
+                                 sc.explicit_particles() ? "a particle's `velocity` in [[particles.list]] is too large"
+                                                         : "`particles.velocity_fluctuation` is too large"));
+  }
+  for (int d = 0; d < 3; ++d) {
+    if (!positive_finite(st.box.length()[d])) {
+      throw SceneError(fmt::format("the box side {} = {:g} is not a positive finite number (from {})", "xyz"[d],
+                                   st.box.length()[d],
+                                   sc.explicit_particles() ? "box.length" : "the particles' diameters, count and "
+                                                                            "particles.solids_fraction"));
+    }
+  }
+  // the neighbour list's own limit (neighbour_list.hpp), named by the keys that set it
+  const double r_max = p.size() ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
+  const double cutoff = 2.0 * r_max + sc.skin * sc.reference_diameter();
+  for (int d = 0; d < 3; ++d) {
+    if (st.box.periodic(d) && !(cutoff < 0.5 * st.box.length()[d])) {
+      throw SceneError(fmt::format(
+          "the periodic box side {} = {:g} is less than twice the neighbour cutoff {:g} (largest diameter + "
+          "run.skin): {}",
+          "xyz"[d], st.box.length()[d], cutoff,
+          sc.explicit_particles() ? "lengthen box.length or make the axis non-periodic"
+                                  : "use more particles (particles.count), a smaller box.aspect ratio or a lower "
+                                    "particles.solids_fraction"));
+    }
+  }
+  if (static_cast<std::size_t>(threads) > std::max<std::size_t>(1, p.size())) {
+    throw SceneError(fmt::format("--threads {}: more threads than the scene's {} particles", threads, p.size()));
+  }
+  return plan;
+}
+
+void check_explicit_state(const SceneConfig& sc, const InitialState& st) {
+  const auto& p = st.particles;
+  const Box<3>& box = st.box;
+  const auto entry = [](std::size_t i) { return fmt::format("particles.list[{}]", i); };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (int d = 0; d < 3; ++d) {
+      const double u = p.x[i][d] - box.lo()[d];
+      if (!box.periodic(d) && !(u >= 0.0 && u < box.length()[d])) {
+        throw SceneError(fmt::format("scene key `{}.position` = [{}, {}, {}]: outside the box along {} ([{:g}, {:g}), "
+                                     "not periodic)",
+                                     entry(i), p.x[i][0], p.x[i][1], p.x[i][2], "xyz"[d], box.lo()[d],
+                                     box.lo()[d] + box.length()[d]));
+      }
+    }
+    if (p.fixed[i]) continue;
+    for (std::size_t w = 0; w < st.walls.size(); ++w) {
+      const PlaneWall<3>& wall = st.walls[w];
+      const double gap = (p.x[i] - wall.point).dot(wall.normal);
+      if (gap < 0.0) {
+        throw SceneError(fmt::format("scene key `{}.position`: the centre lies behind wall[{}] (distance {:g} against "
+                                     "its normal, which points into the region particles may occupy)",
+                                     entry(i), w, gap));
+      }
+      const double ratio = (p.radius[i] - gap) / (2.0 * p.radius[i]);  // as the health check rates a wall contact
+      if (ratio > sc.max_overlap) {
+        throw SceneError(fmt::format("scene key `{}.position`: overlaps wall[{}] by {:.4g} of its diameter, above "
+                                     "run.max_overlap = {:g}",
+                                     entry(i), w, ratio, sc.max_overlap));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      if (p.fixed[i] && p.fixed[j]) continue;
+      const PairImage<3> img = box.image(p.x[i] - p.x[j]);
+      const double reach = p.radius[i] + p.radius[j];
+      if (img.r2 >= reach * reach) continue;
+      const double dist = std::sqrt(img.r2);
+      if (dist <= 1e-12 * reach) {
+        throw SceneError(fmt::format("scene keys `{}` and `{}`: the two centres coincide; no contact normal exists",
+                                     entry(i), entry(j)));
+      }
+      const double ratio = (reach - dist) / reach;
+      if (ratio > sc.max_overlap) {
+        throw SceneError(fmt::format("scene keys `{}` and `{}`: overlap by {:.4g} of their radius sum at the start, "
+                                     "above run.max_overlap = {:g} (they would fly apart at once)",
+                                     entry(i), entry(j), ratio, sc.max_overlap));
+      }
+    }
+  }
+}
+
+}  // namespace bagnold
