@@ -69,7 +69,7 @@ CRASH_TEXT = ("terminate called", "AddressSanitizer", "UndefinedBehaviorSanitize
               "ThreadSanitizer", "runtime error:", "Segmentation fault", "core dumped",
               "Assertion", "Aborted", "std::bad_alloc")
 OUTPUT_PLACEHOLDERS = ("{out}", "{summary}", "{checkpoint}")
-NAMES = re.compile(r"`|\[|^-|--|MODEL|line \d")
+NAMES = re.compile(r"`|\[|^-|--|MODEL|line \d|[a-z_]+\.[a-z_]+")  # `key`, [table], option, line, table.key
 
 
 # -- scene text editing ---------------------------------------------------------------------------
@@ -247,7 +247,7 @@ def test_table_is_well_formed():
         assert isinstance(c["exit"], int) and c["exit"] != 0, c["id"]
         frags = c["message"] if isinstance(c["message"], list) else [c["message"]]
         assert frags and all(isinstance(f, str) and f.strip() for f in frags), c["id"]
-        # the expected message names what is wrong: a `key`, a [table], an option or MODEL, a line
+        # the expected message names what is wrong: a key, a [table], an option or MODEL, a line
         assert any(NAMES.search(f) for f in frags), f"{c['id']}: no fragment names the key or option"
         argv = c.get("argv", DEFAULT_ARGV)
         if "{scene}" in " ".join(argv):
