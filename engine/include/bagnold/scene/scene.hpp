@@ -85,7 +85,7 @@ struct SceneConfig {
   std::int64_t check_every = 20;       ///< steps between health checks (run/health_check.hpp)
 
   std::int64_t sample_every = 20;
-  double transient = 20.0;             ///< in strain (sheared) or time units: discarded samples
+  double transient = 0.0;              ///< in strain (sheared) or time units: discarded samples
   std::int64_t checkpoint_every = 0;   ///< steps between checkpoints (0: none)
 
   std::string resolved_toml;           ///< the scene as run, after --set overrides
