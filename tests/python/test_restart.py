@@ -50,6 +50,8 @@ def test_killed_run_restarts_bit_identically(bagnold_exe, tmp_path):
     assert ckpt.exists(), "no checkpoint was written before the kill"
     with h5py.File(ckpt, "r") as f:
         assert 0 < f.attrs["step"] < json.loads((tmp_path / "ref.json").read_text())["steps"]
+        assert f.attrs["run_threads"] == 1
+        builds_before, prunes_before = f.attrs["neighbour_builds"], f.attrs["neighbour_prunes"]
 
     r = subprocess.run([bagnold_exe, "run", scene, "--restart", ckpt, "--checkpoint", ckpt,
                         "--out", tmp_path / "b.h5", "--summary", tmp_path / "b.json", "--quiet"],
@@ -58,6 +60,12 @@ def test_killed_run_restarts_bit_identically(bagnold_exe, tmp_path):
     a = json.loads((tmp_path / "ref.json").read_text())
     b = json.loads((tmp_path / "b.json").read_text())
     assert a["steady"] == b["steady"]
+    # the summary counts the whole run, not only its resumed part: health checks fall on the same
+    # steps, so they agree exactly; the list counts include the resumed part's rebuild on restart
+    # and may shift by a build or two from there (the skin rule restarts with that rebuild)
+    assert a["health"] == b["health"]
+    assert b["neighbour_builds"] > builds_before and b["neighbour_prunes"] > prunes_before
+    assert abs(b["neighbour_builds"] - a["neighbour_builds"]) <= 3, (a["neighbour_builds"], b["neighbour_builds"])
     with h5py.File(tmp_path / "ref.h5", "r") as fa, h5py.File(tmp_path / "b.h5", "r") as fb:
         for k in fa["timeseries"]:
             assert np.array_equal(fa["timeseries"][k][:], fb["timeseries"][k][:]), k
@@ -76,3 +84,17 @@ def test_restart_with_another_scene_is_refused(bagnold_exe, tmp_path):
                         "--summary", tmp_path / "t.json"],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "different scene" in r.stderr
+
+
+def test_restart_on_another_thread_count_is_refused(bagnold_exe, tmp_path):
+    scene = tmp_path / "scene.toml"
+    scene.write_text(SCENE)
+    ckpt = tmp_path / "c.ckpt"
+    assert subprocess.run([bagnold_exe, "run", scene, "--set", "run.strain=1.2", "--set",
+                           "measure.transient_strain=0.5", "--checkpoint", ckpt, "--summary",
+                           tmp_path / "s.json", "--quiet"]).returncode == 0
+    r = subprocess.run([bagnold_exe, "run", scene, "--set", "run.strain=1.2", "--set",
+                        "measure.transient_strain=0.5", "--restart", ckpt, "--checkpoint", ckpt,
+                        "--threads", "2", "--summary", tmp_path / "t.json"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "1 threads" in r.stderr and "--threads 1" in r.stderr, r.stderr
