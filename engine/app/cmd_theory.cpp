@@ -180,6 +180,13 @@ void run_theory(const TheoryArgs& a, const CLI::App& cmd) {
     rows.push_back(as_option("--e", [&] {
       return *model == "lun1984" ? theory::lun1984_simple_shear(e, nu, g0) : theory::gd1999_simple_shear(e, nu, g0);
     }));
+    // T* grows as 1/nu^2: at very small nu it overflows a double (and inf is not JSON)
+    const auto& r = rows.back();
+    if (!std::isfinite(r.T_star) || !std::isfinite(r.S) || !std::isfinite(r.P) || !std::isfinite(r.S_over_P)) {
+      bad_input("--nu", fmt::format("nu = {:g} is too small: T*, S or P overflow a double there; the nu -> 0 limit "
+                                    "is model dilute",
+                                    nu));
+    }
   }
   print_rows(*model, e, g0, rows, json);
 }

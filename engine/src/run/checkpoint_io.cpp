@@ -1,5 +1,6 @@
 #include "checkpoint_io.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -94,10 +95,17 @@ RunCheckpoint read_run_checkpoint(const std::string& path, const std::string& gr
   RunCheckpoint cp;
   cp.scene_toml = h5.read_string_attribute(attrs, "scene_toml");
   cp.state.time = h5.read_double_attribute(attrs, "time");
-  cp.state.step = static_cast<std::int64_t>(h5.read_double_attribute(attrs, "step"));
+  // counts are stored as doubles: range-checked before the conversion (out of range it is undefined)
+  const auto count = [&](const char* name) {
+    const double d = h5.read_double_attribute(attrs, name);
+    if (!(d >= -1.0 && d < 9007199254740992.0)) {
+      throw std::runtime_error("`" + path + "`: attribute " + name + " = " + std::to_string(d) + " is out of range");
+    }
+    return static_cast<std::int64_t>(d);
+  };
+  cp.state.step = count("step");
   cp.state.offset_unwrapped = h5.read_double_attribute(attrs, "offset_unwrapped");
   cp.state.history_doubles = static_cast<std::size_t>(h5.read_double_attribute(attrs, "history_doubles"));
-  const auto count = [&](const char* name) { return static_cast<std::int64_t>(h5.read_double_attribute(attrs, name)); };
   RunCounters& c = cp.counters;
   c.threads = static_cast<int>(count("run_threads"));
   c.neighbour_builds = count("neighbour_builds");
@@ -115,6 +123,21 @@ RunCheckpoint read_run_checkpoint(const std::string& path, const std::string& gr
   const auto id = h5.read_int64(g + "/particles/id");
   const auto species = h5.read_int64(g + "/particles/species");
   const auto fixed = h5.read_int64(g + "/particles/fixed");
+  // A file that is not what this engine wrote is refused, not read past its end.
+  const std::size_t n = x.size();
+  if (v.size() != n || w.size() != n || f.size() != n || tau.size() != n || radius.size() != n || mass.size() != n ||
+      id.size() != n || species.size() != n || fixed.size() != n) {
+    throw std::runtime_error("`" + path + "`: the particle datasets have different lengths");
+  }
+  if (cp.state.step < 0 || cp.counters.threads < 1) {
+    throw std::runtime_error("`" + path + "`: a negative step or fewer than one thread");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!x[i].allFinite() || !v[i].allFinite() || !w[i].allFinite() || !std::isfinite(radius[i]) ||
+        !std::isfinite(mass[i])) {
+      throw std::runtime_error("`" + path + "`: a non-finite particle state (slot " + std::to_string(i) + ")");
+    }
+  }
   Particles<3>& p = cp.state.particles;
   for (std::size_t i = 0; i < x.size(); ++i) {
     p.add(x[i], v[i], radius[i], mass[i], static_cast<std::int32_t>(species[i]), fixed[i] != 0);

@@ -136,7 +136,7 @@ HealthVerdict HealthMonitor::non_finite(std::int64_t step, const PairFacts& f) c
 HealthVerdict HealthMonitor::overlap(std::int64_t step, const PairFacts& f) const {
   HealthVerdict v{HealthStop::overlap, step, f.id_i, f.id_j, {}};
   v.message = fmt::format(
-      "overlap of particles id {} and {} reached {:.4f} of their radius sum at step {} (limit "
+      "overlap of particles id {} and {} reached {:.4g} of their radius sum at step {} (limit "
       "run.max_overlap = {:g}); probable cause: {}",
       f.id_i, f.id_j == f.id_i ? std::string("a wall") : fmt::format("id {}", f.id_j), f.overlap_ratio,
       step, lim_.max_overlap, probable_cause(f));
@@ -185,7 +185,7 @@ std::string HealthMonitor::overlap_warning() const {
   if (warned_checks_ == 0) return {};
   return fmt::format(
       "overlap above run.warn_overlap = {:g} of the radius sum at {} of {} checks (first at step {}); "
-      "largest {:.4f} (particles id {} and {}, step {}): results carry an overlap error of that order",
+      "largest {:.4g} (particles id {} and {}, step {}): results carry an overlap error of that order",
       lim_.warn_overlap, warned_checks_, checks_, first_warn_step_, max_ratio_, max_id_i_,
       max_id_j_ == max_id_i_ ? std::string("a wall") : fmt::format("id {}", max_id_j_), max_step_);
 }

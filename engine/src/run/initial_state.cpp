@@ -109,6 +109,17 @@ InitialState make_initial_state(const SceneConfig& sc, int threads) {
                                  "are not positive finite doubles; choose units that keep them moderate",
                                  length[0], length[1], length[2]));
   }
+  // The neighbour list needs every periodic side above two cutoffs (neighbour_list.hpp); a box
+  // below that cannot be packed either, so say so before trying.
+  const double cutoff = 2.0 * *std::max_element(radii.begin(), radii.end()) + sc.skin * sc.reference_diameter();
+  for (int dim = 0; dim < 3; ++dim) {
+    if (!(cutoff < 0.5 * length[dim])) {
+      throw SceneError(fmt::format(
+          "scene keys `particles.count` and `box.aspect`: the box side {} = {:g} is less than twice the neighbour "
+          "cutoff {:g} (largest diameter + run.skin): use more particles or a less elongated box.aspect",
+          "xyz"[dim], length[dim], cutoff));
+    }
+  }
   InitialState st;
   st.box = Box<3>(-0.5 * length, length, {true, true, true});
   if (sc.sheared()) st.box.set_shear_rate(sc.shear_rate);

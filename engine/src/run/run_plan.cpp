@@ -117,6 +117,11 @@ RunPlan make_run_plan(const SceneConfig& sc, const InitialState& st, const Laws&
         plan.total_steps, samples, every, plan.steady_samples, sc.sheared() ? "transient_strain" : "transient_time",
         sc.transient));
   }
+  if (sc.checkpoint_every > plan.total_steps) {
+    plan.warnings.push_back(fmt::format("run.checkpoint_every = {} is more than the run's {} steps: no checkpoint "
+                                        "will be written",
+                                        sc.checkpoint_every, plan.total_steps));
+  }
   const double sample_bytes = static_cast<double>(samples + 1) * sizeof(ShearSample);
   const double particle_bytes = kBytesPerParticle * static_cast<double>(st.particles.size());
   if (sample_bytes + particle_bytes > memory_available()) {
@@ -149,7 +154,8 @@ RunPlan make_run_plan(const SceneConfig& sc, const InitialState& st, const Laws&
                                                                             "particles.solids_fraction"));
     }
   }
-  // the neighbour list's own limit (neighbour_list.hpp), named by the keys that set it
+  // the neighbour list's own limit (neighbour_list.hpp), named by the keys that set it (generated
+  // boxes are checked before packing: initial_state.cpp)
   const double r_max = p.size() ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
   const double cutoff = 2.0 * r_max + sc.skin * sc.reference_diameter();
   for (int d = 0; d < 3; ++d) {
@@ -158,9 +164,7 @@ RunPlan make_run_plan(const SceneConfig& sc, const InitialState& st, const Laws&
           "the periodic box side {} = {:g} is less than twice the neighbour cutoff {:g} (largest diameter + "
           "run.skin): {}",
           "xyz"[d], st.box.length()[d], cutoff,
-          sc.explicit_particles() ? "lengthen box.length or make the axis non-periodic"
-                                  : "use more particles (particles.count), a smaller box.aspect ratio or a lower "
-                                    "particles.solids_fraction"));
+          "lengthen box.length or make the axis non-periodic"));
     }
   }
   if (static_cast<std::size_t>(threads) > std::max<std::size_t>(1, p.size())) {
@@ -173,6 +177,10 @@ void check_explicit_state(const SceneConfig& sc, const InitialState& st) {
   const auto& p = st.particles;
   const Box<3>& box = st.box;
   const auto entry = [](std::size_t i) { return fmt::format("particles.list[{}]", i); };
+  if (std::all_of(p.fixed.begin(), p.fixed.end(), [](auto f) { return f != 0; })) {
+    throw SceneError("scene key `particles.list`: every particle is fixed, so nothing would move; give at least one "
+                     "entry without `fixed = true`");
+  }
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (int d = 0; d < 3; ++d) {
       const double u = p.x[i][d] - box.lo()[d];

@@ -185,10 +185,12 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
         }
         if (health.take_new_warning()) {
           const auto& p = sim.particles();
+          const std::int64_t id_i = p.id[tally.worst_i];
           fmt::print(stderr,
-                     "bagnold run: warning: overlap of particles id {} and id {} reached {:.4f} of their radius "
+                     "bagnold run: warning: overlap of particle id {} and {} reached {:.4g} of their radius "
                      "sum at step {} (above run.warn_overlap = {:g}; reported once, the summary counts every check)\n",
-                     p.id[tally.worst_i], p.id[tally.worst_j], tally.overlap_max_ratio, sim.steps(), sc.warn_overlap);
+                     id_i, tally.worst_j == tally.worst_i ? std::string("a wall") : fmt::format("id {}", p.id[tally.worst_j]),
+                     tally.overlap_max_ratio, sim.steps(), sc.warn_overlap);
         }
         last_good_step = sim.steps();
         if (save || ++checks_since_snapshot == kSnapshotChecks) {
@@ -335,12 +337,13 @@ RunResult run_scene(const SceneConfig& sc, const RunOptions& opt) {
   if (sc.explicit_particles()) check_explicit_state(sc, st);
   // Characteristic impact speed for speed-dependent contact times: the relative streaming speed
   // across a sheared cell; for explicit scenes twice the fastest particle (head-on partners) or
-  // the speed of a fall through the box under gravity, whichever is larger.
+  // wall, or the speed of a fall through the box under gravity, whichever is larger.
   double v_char = 0.0;
   if (sc.sheared()) {
     v_char = sc.shear_rate * st.box.length()[1];
   } else if (sc.explicit_particles()) {
     for (const auto& v : st.particles.v) v_char = std::max(v_char, 2.0 * v.norm());
+    for (const auto& w : st.walls) v_char = std::max(v_char, 2.0 * w.velocity.norm());  // a wall hitting a resting sphere
     v_char = std::max(v_char, std::sqrt(2.0 * st.gravity.norm() * st.box.length().maxCoeff()));
   } else {
     v_char = sc.velocity_fluctuation;

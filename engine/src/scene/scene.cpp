@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -20,8 +21,17 @@ void apply_override(toml::table& root, const std::string& spec) {
   if (eq == std::string::npos || eq == 0) {
     throw SceneError(fmt::format("--set `{}`: expected key.path=value", spec));
   }
-  const std::string path = spec.substr(0, eq);
-  const std::string value = spec.substr(eq + 1);
+  const auto trim = [](std::string t) {
+    const auto b = t.find_first_not_of(" \t"), e = t.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+  };
+  const std::string path = trim(spec.substr(0, eq));
+  const std::string value = trim(spec.substr(eq + 1));
+  if (path.find('[') != std::string::npos) {
+    throw SceneError(fmt::format("--set `{}`: entries of arrays of tables ([[particles.list]], [[wall]], "
+                                 "[[particles.species]]) cannot be set one by one; edit the scene file",
+                                 spec));
+  }
   toml::table* t = &root;
   std::size_t start = 0;
   for (;;) {
@@ -131,8 +141,11 @@ void parse_explicit(SceneConfig& c, StrictTable& parts, StrictTable& box, Strict
     ws.point = vec3(w, "point", std::nullopt);
     ws.normal = vec3(w, "normal", std::nullopt);
     ws.velocity = vec3(w, "velocity", std::array<double, 3>{});
+    // scaled by its largest component first, so that [0, 1e300, 0] or [0, 1e-320, 0] normalise too
+    const double big = std::max({std::abs(ws.normal[0]), std::abs(ws.normal[1]), std::abs(ws.normal[2])});
+    if (!(big > 0.0)) throw SceneError(fmt::format("scene key `{}`: the normal must not be zero", w.name("normal")));
+    for (double& x : ws.normal) x /= big;
     const double len = std::sqrt(ws.normal[0] * ws.normal[0] + ws.normal[1] * ws.normal[1] + ws.normal[2] * ws.normal[2]);
-    if (!(len > 0.0)) throw SceneError(fmt::format("scene key `{}`: the normal must not be zero", w.name("normal")));
     for (double& x : ws.normal) x /= len;
     w.reject_unknown();
     c.walls.push_back(ws);

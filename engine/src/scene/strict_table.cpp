@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
 #include <sstream>
 
 namespace bagnold {
@@ -63,10 +64,12 @@ double StrictTable::number(const std::string& key, std::optional<double> fallbac
 double StrictTable::number_in(const std::string& key, double lo, double hi,
                               std::optional<double> fallback, bool lo_open, bool hi_open) {
   const double v = number(key, fallback);
-  const bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  if (!ok || std::isnan(v)) {
+  // No scene quantity is infinite: an unbounded range means "any finite value".
+  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  if (!ok) {
     fail(key, fmt::format("{}", v),
-         fmt::format("must be in {}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]"));
+         fmt::format("must be {}in {}{}, {}{}", std::isfinite(hi) ? "" : "a finite number ", lo_open ? "(" : "[", lo, hi,
+                     hi_open || !std::isfinite(hi) ? ")" : "]"));
   }
   return v;
 }
