@@ -1,6 +1,7 @@
 #include "output_paths.hpp"
 
 #include <fmt/core.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -27,12 +28,16 @@ void check_writable(const RunFile& f) {
   if (!fs::is_directory(parent, ec)) {
     throw SceneError(fmt::format("{} `{}`: the directory `{}` does not exist", f.option, f.path, parent.string()));
   }
-  // access() asks the kernel with this process's rights (and sees a read-only file system),
-  // without creating anything: a refused run leaves no trace.
+  // Opened for writing as the run will open it (access() would say yes to root on a file system
+  // that refuses files, such as /proc); a file made only for the test is removed at once, an
+  // existing one is not truncated: a refused run leaves no trace.
   const bool exists = fs::exists(p, ec);
-  if (access(exists ? p.c_str() : parent.c_str(), W_OK) != 0) {
+  const int fd = open(p.c_str(), exists ? O_WRONLY : O_WRONLY | O_CREAT | O_EXCL, 0644);
+  if (fd < 0) {
     throw SceneError(fmt::format("{} `{}`: cannot be written ({})", f.option, f.path, std::strerror(errno)));
   }
+  close(fd);
+  if (!exists) fs::remove(p, ec);
 }
 
 }  // namespace

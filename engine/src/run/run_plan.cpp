@@ -76,6 +76,19 @@ RunPlan make_run_plan(const SceneConfig& sc, const InitialState& st, const Laws&
         "run.allow_unsafe_dt: a collision would fall between two steps",
         plan.dt, t_c));
   }
+  if (sc.contact.tangential == "spring" && sc.contact.normal != "hertz") {
+    // A sphere's sticking contact oscillates with the reduced mass 2/7 m_eff (rotation included),
+    // so its period is that of the normal spring times 1/sqrt(3.5 kt/kn): equal at the usual
+    // kt/kn = 2/7. The time step must resolve it as it resolves t_c.
+    const double ratio = sc.contact.tangential_stiffness_ratio;
+    const double t_t = t_c / std::sqrt(3.5 * ratio);
+    if (plan.dt > t_t / (sc.allow_unsafe_dt ? 1.0 : 5.0)) {
+      throw SceneError(fmt::format("scene key `contact.tangential_stiffness_ratio` = {:g}: the tangential spring's "
+                                   "period, about t_c / sqrt(3.5 kt/kn) = {:g}, is resolved by fewer than {} steps of "
+                                   "dt = {:g}",
+                                   ratio, t_t, sc.allow_unsafe_dt ? 1 : 5, plan.dt));
+    }
+  }
   if (plan.dt > t_c / 5.0) {
     plan.warnings.push_back(fmt::format("run.allow_unsafe_dt: dt/t_c = {:.3g} is above the safe 1/5 (stability "
                                         "studies only; results are not trustworthy)",
