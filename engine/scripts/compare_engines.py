@@ -72,18 +72,21 @@ def pile_scene() -> str:
     return PILE.replace("[particles]\n{particles}\n", "\n".join(rows) + "\n")
 
 
-def scenes(profile: str) -> list[tuple[str, str, list[str]]]:
+def scenes(profile: str, only: list[str] | None = None) -> list[tuple[str, str, list[str]]]:
     """(name, scene text, extra arguments) for every scene to compare."""
     out = []
     for path in config.discover(ROOT / "experiments"):
         exp = config.load(path)
+        if only and exp.name not in only:
+            continue
         for p in sweep.resolve(exp, profile):
             out.append((f"{exp.name}/{p.id}", p.text, []))
     pile = pile_scene()
     out.append(("own/pile", pile, []))
     out.append(("own/pile-2-threads", pile, ["--threads", "2"]))
-    sheared = next(t for n, t, _ in out if n.startswith("fig4"))  # frictional, sheared
-    out.append(("own/fig4-first-point-2-threads", sheared, ["--threads", "2"]))
+    sheared = next((t for n, t, _ in out if n.startswith("fig4")), None)  # frictional, sheared
+    if sheared:
+        out.append(("own/fig4-first-point-2-threads", sheared, ["--threads", "2"]))
     return out
 
 
@@ -121,8 +124,9 @@ def main() -> int:
     ap.add_argument("new")
     ap.add_argument("--profile", default="quick")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--experiments", nargs="*", help="only these experiments (default: all)")
     args = ap.parse_args()
-    todo = scenes(args.profile)
+    todo = scenes(args.profile, args.experiments)
     bad = 0
     with tempfile.TemporaryDirectory() as tmp, concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         futures = {pool.submit(compare, n, t, a, args.old, args.new, pathlib.Path(tmp)): n for n, t, a in todo}
