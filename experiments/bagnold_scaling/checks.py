@@ -8,11 +8,14 @@ run's stderr from the engine summary, Welch-Satterthwaite over the four runs of 
 """
 import math
 
-from bagnold_pipeline.checks import K_RULE, k_factor
+from bagnold_pipeline.checks import K_RULE, combined_dof, k_factor
 
 Z = 2.0
 
 RATE = "box.shear_rate"
+CATEGORY = "invariant"
+CATEGORY_REASON = ("a limit the model must reach (rigid spheres are the k* -> infinity limit), not a "
+                   "statement of the paper")
 ORIGIN = ("rigid-sphere results are the k* -> infinity limit (REFERENCES.md 3): the departure from "
           "the collapse must shrink as the material stiffens; margin 0, k combined stderr at the "
           "confidence of z = 2 (relative changes; errors of the two runs of a material added in "
@@ -40,6 +43,7 @@ def extra_checks(ctx):
         if cs is None or ch is None:
             full = ctx.profile == "full"
             rows.append(ctx.make_row(name, group=name, kind="checks.py", tolerance_origin=ORIGIN,
+                                     category=CATEGORY, category_reason=CATEGORY_REASON,
                                      passed=False if full else None, skipped=not full,
                                      note=("needs gammadot = 1 and 3 for k = 3e3 and 1e5" if full else
                                            f"not evaluated in profile {ctx.profile!r} (runs in full)")))
@@ -48,6 +52,7 @@ def extra_checks(ctx):
         k = k_factor(Z, *cs[2], *ch[2])
         rows.append(ctx.make_row(
             name, group=name, kind="checks.py", value=abs(ch[0]), stderr=ch[1], reference=abs(cs[0]),
+            category=CATEGORY, category_reason=CATEGORY_REASON, dof=combined_dof(*ch[2]),
             reference_stderr=cs[1], reference_source="simulation: group material_soft (k = 3e3)",
             tolerance=0.0, tolerance_origin=ORIGIN + f" | rule: |change_soft| - |change_stiff| > k*combined stderr, z = {Z:g}; {K_RULE}",
             passed=bool(abs(cs[0]) - abs(ch[0]) > k * comb),

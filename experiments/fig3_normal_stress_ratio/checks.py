@@ -16,7 +16,7 @@ with its run's dof from the engine summary; the anisotropy rows use the ratio's 
 """
 import math
 
-from bagnold_pipeline.checks import K_RULE, k_factor
+from bagnold_pipeline.checks import K_RULE, combined_dof, k_factor
 
 NU = "particles.solids_fraction"
 E = "contact.restitution"
@@ -27,6 +27,11 @@ TOL_ORIGIN = ("5 % for the Grad 13-moment closure behind 5(1-e)/(3-e) (REFERENCE
               "checked against DSMC or Santos, Garzo & Dufty 2004), plus k stderr of the extrapolated "
               "value (k: Student-t at the confidence of z = 2, Welch-Satterthwaite dof of the two runs); the finite nu of the points is removed by linear extrapolation of the two lowest "
               "nu to nu = 0, not by the tolerance")
+# The dilute limit is a theory (the Grad closure, REFERENCES.md 1.5), not a statement of the paper;
+# the anisotropy is the paper's statement.
+DILUTE_CATEGORY = "theory"
+DILUTE_REASON = ("the reference is the dilute-gas limit 5(1-e)/(3-e) of the Grad 13-moment closure "
+                 "(REFERENCES.md 1.5), not a number of the paper")
 CLAIM = ("Walton 1988 Fig. 3: 'Large first normal stress differences at low solids fractions are a direct "
          "result of localized energy loss during collisions'")
 
@@ -44,6 +49,7 @@ def dilute_checks(ctx):
     rows = []
     if ctx.profile != "full":
         return [ctx.make_row(name, group=name, kind="dilute_extrapolation", skipped=True, passed=None,
+                             category=DILUTE_CATEGORY, category_reason=DILUTE_REASON,
                              tolerance_origin=TOL_ORIGIN,
                              note=f"not evaluated in profile {ctx.profile!r} (needs nu = 0.02 and 0.05; runs in full)")]
     for e in sorted(by_e):
@@ -53,6 +59,7 @@ def dilute_checks(ctx):
         if len(low) < 2:
             rows.append(ctx.make_row(f"{name} @ {at}", group=name, at=at, kind="dilute_extrapolation",
                                      passed=False, tolerance_origin=TOL_ORIGIN,
+                                     category=DILUTE_CATEGORY, category_reason=DILUTE_REASON,
                                      note=f"needs two points at nu <= 0.05, found {[r.id for r in low]}"))
             continue
         (r1, r2) = low[:2]
@@ -66,6 +73,7 @@ def dilute_checks(ctx):
         ok = abs(v0 - ref) <= TOL * abs(ref) + k * s0
         rows.append(ctx.make_row(
             f"{name} @ {at}", group=name, at=at, kind="dilute_extrapolation", claim=CLAIM,
+            category=DILUTE_CATEGORY, category_reason=DILUTE_REASON, dof=combined_dof(*parts),
             value=v0, stderr=s0, reference=ref, reference_stderr=0.0,
             reference_source="bagnold theory dilute: 5(1-e)/(3-e), REFERENCES.md 1.5",
             tolerance=TOL, tolerance_origin=TOL_ORIGIN + f" | rule: |r0 - ref| <= 0.05*ref + k*stderr0, z = {Z:g}; {K_RULE}",
@@ -75,6 +83,7 @@ def dilute_checks(ctx):
                   f"the nu = {n1:g} point alone deviates {(v1 - ref) / ref:+.1%}; k = {k:.2f}")))
     if not rows:
         rows.append(ctx.make_row(name, group=name, kind="dilute_extrapolation", passed=False,
+                                 category=DILUTE_CATEGORY, category_reason=DILUTE_REASON,
                                  tolerance_origin=TOL_ORIGIN, note="no point ran"))
     return rows
 
@@ -93,6 +102,7 @@ def anisotropy_checks(ctx):
         v, s = r.value("Txx_over_Tyy")
         k = k_factor(Z, (s, r.dof("Txx_over_Tyy")))
         rows.append(ctx.make_row(f"{name} @ {r.id}", group=name, at=r.id, kind="checks.py", value=v, stderr=s,
+                                 category="paper_claim", dof=r.dof("Txx_over_Tyy"),
                                  reference=1.0, reference_source="isotropy (equipartition)", tolerance=0.0,
                                  tolerance_origin=origin, passed=bool(v - 1.0 > k * s),
                                  note=f"{(v - 1.0) / s:.1f} stderr above 1 (k = {k:.2f})" if s > 0 else "",

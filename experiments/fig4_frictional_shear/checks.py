@@ -30,6 +30,13 @@ _spec.loader.exec_module(refdata)
 NU = "particles.solids_fraction"
 MU = "contact.friction"
 
+# The measured stresses test the paper's statement that the simulated stresses 'agree with
+# laboratory measurements where such data are available' (abstract; Fig. 4). The rotation and
+# asymmetry rows hold by construction of the contact mechanics (invariants).
+MEASURED_CATEGORY = "paper_claim"
+MEASURED_REASON = ("the abstract's 'stresses calculated ... agree with laboratory measurements where "
+                   "such data are available' and Fig. 4's comparison with these measurements")
+
 
 def asymmetry_rms(ctx, rec):
     """rms of (p_xy - p_yx) over the steady part, over |mean p_xy|; None if the series is not there."""
@@ -74,10 +81,12 @@ def _measured(ctx):
             doc = refdata.load(ctx.experiment.directory, name)
         except (ValueError, OSError, KeyError) as exc:
             rows.append(ctx.make_row(check, group=check, kind="reference_data", passed=False,
+                                     category=MEASURED_CATEGORY, category_reason=MEASURED_REASON,
                                      tolerance_origin="reference_data/README.md metadata", note=str(exc)))
             continue
         if not doc["available"]:
             rows.append(ctx.make_row(check, group=check, kind="reference_data", passed=None,
+                                     category=MEASURED_CATEGORY, category_reason=MEASURED_REASON,
                                      tolerance_origin="no tolerance: nothing to compare with",
                                      reference_source=paper, note=doc["why"]))
             continue
@@ -94,6 +103,7 @@ def _measured(ctx):
                 sim = _interp_log(nu, xs, ys, ss, ds)
                 if sim is None:
                     rows.append(ctx.make_row(f"{check} @ {at}", group=check, at=at, kind="reference_data",
+                                             category=MEASURED_CATEGORY, category_reason=MEASURED_REASON,
                                              passed=None, tolerance_origin="outside the simulated nu range",
                                              reference=ref, note="not scored: nu outside the simulated range"))
                     continue
@@ -102,6 +112,7 @@ def _measured(ctx):
                 ok = abs(v - ref) <= s["tolerance"] * abs(ref) + k * sv
                 rows.append(ctx.make_row(
                     f"{check} @ {at}", group=check, at=at, kind="reference_data", value=v, stderr=sv,
+                    category=MEASURED_CATEGORY, category_reason=MEASURED_REASON, dof=dv,
                     reference=ref, reference_source=f"{paper}: {s['source']}", tolerance=s["tolerance"],
                     tolerance_origin=f"metadata.toml of reference_data/{name} (uncertainty: {s['uncertainty']}) + k stderr, z = {Z:g}; {K_RULE}",
                     deviation=(v - ref) / ref, passed=bool(ok), note=f"simulation mu = {mu:g}, interpolated in nu; k = {k:.2f}"))
@@ -118,6 +129,8 @@ def extra_checks(ctx):
         if mu > 0:
             name = "rotational temperature T_rot* (frictional spheres)"
             rows.append(ctx.make_row(f"{name} @ {r.id}", group=name, at=r.id, kind="checks.py",
+                                     category="invariant", dof=r.dof("T_rot_star"),
+                                     category_reason="by construction: a tangential contact force exerts a torque",
                                      value=tr, stderr=str_, passed=bool(tr > k_rot * str_ and tr > 0.0),
                                      tolerance_origin=("friction couples rotation to translation: T_rot* must be "
                                                        f"significantly > 0 | rule: T_rot* > k stderr, z = {Z:g}; {K_RULE}"),
@@ -126,6 +139,7 @@ def extra_checks(ctx):
         else:
             name = "smooth spheres do not rotate (T_rot* = 0)"
             rows.append(ctx.make_row(f"{name} @ {r.id}", group=name, at=r.id, kind="checks.py",
+                                     category="invariant", dof=r.dof("T_rot_star"),
                                      value=tr, stderr=str_, reference=0.0, passed=bool(abs(tr) <= 1e-12),
                                      tolerance_origin="no tangential force, no torque: exactly 0 (1e-12 for rounding)"))
         a, sa = r.value("S_asymmetry")
@@ -136,6 +150,7 @@ def extra_checks(ctx):
         k = k_factor(Z, (sa, r.dof("S_asymmetry")))
         rows.append(ctx.make_row(
             f"{name} @ {r.id}", group=name, at=r.id, kind="checks.py", value=a, stderr=sa, reference=0.0,
+            category="invariant", dof=r.dof("S_asymmetry"),
             reference_source="angular-momentum balance: <p_xy - p_yx> = -<total torque>/V = 0 in steady state",
             passed=bool(abs(a) <= k * sa + tol_abs),
             tolerance_origin=("exact balance; 1e-12 S for rounding when mu = 0 | rule: |mean| <= k stderr "
@@ -146,6 +161,10 @@ def extra_checks(ctx):
         if mu > 0 and rms is not None:
             name = "friction brings instantaneous stress asymmetry"
             rows.append(ctx.make_row(f"{name} @ {r.id}", group=name, at=r.id, kind="checks.py", value=rms,
+                                     category="invariant",
+                                     category_reason=("the paper's 'if tangential friction forces are acting, "
+                                                      "then non-symmetric terms exist' holds by construction "
+                                                      "of the stress sum; report only"),
                                      passed=None, tolerance_origin="reported: rms(p_xy - p_yx)/|<p_xy>| over the steady part",
                                      note="report only"))
     return rows

@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from bagnold_pipeline.checks import K_RULE, combined_dof, k_factor
+from bagnold_pipeline.checks import K_RULE, combined_dof, k_factor, n_seeds
 
 RATE = "box.shear_rate"
 NU = "particles.solids_fraction"
@@ -94,6 +94,18 @@ def _fit_note(fit, k=None):
             f"dof {nu:.1f}" if nu else "exact stderrs") + (f", k = {k:.2f}" if k is not None else "")
 
 
+# Categories (experiments/README.md): the exponent at fixed material stiffness K1 is not 2 by
+# construction (k* = K1/(rho_p d^3 gammadot^2) falls 100-fold over the sweep), so it scores the
+# paper's statement; that the exponent approaches 2 as K1 grows is a limit the model must reach.
+BAGNOLD_CAT = {"category": "paper_claim",
+               "category_reason": ("a fixed material: k* falls from 1e6 to 1e4 over the rates, so n = 2 "
+                                   "is not by construction; the paper's 'Bagnold's shear-rate dependence "
+                                   "is ... valid for ... a constant coefficient of restitution'")}
+RIGID_CAT = {"category": "invariant",
+             "category_reason": ("a limit the model must reach (rigid spheres are the k* -> infinity "
+                                 "limit), not a statement of the paper")}
+
+
 def extra_checks(ctx):
     rows = []
     fits = {g: exponent(_group(ctx, g)) for g in ("const_stiff", "const_soft", "var_stiff")}
@@ -101,8 +113,8 @@ def extra_checks(ctx):
     def row(name, at="", **kw):
         return ctx.make_row(f"{name} @ {at}" if at else name, group=name, at=at, kind="checks.py", **kw)
 
-    def missing(name, origin, needs):
-        return row(name, tolerance_origin=origin, passed=False if ctx.profile == "full" else None,
+    def missing(name, origin, needs, **kw):
+        return row(name, tolerance_origin=origin, passed=False if ctx.profile == "full" else None, **kw,
                    skipped=ctx.profile != "full",
                    note=(f"needs {needs}" if ctx.profile == "full" else
                          f"not evaluated in profile {ctx.profile!r} (needs {needs}; runs in full)"))
@@ -116,14 +128,16 @@ def extra_checks(ctx):
     if f:
         n, sn, m, nu, _ = f
         k = k_factor(Z, (sn, nu))
-        rows.append(row(name, value=n, stderr=sn, reference=2.0, reference_stderr=0.0,
+        rows.append(row(name, value=n, stderr=sn, reference=2.0, reference_stderr=0.0, dof=nu,
+                        n_seeds=n_seeds(_group(ctx, "const_stiff")), **BAGNOLD_CAT,
                         reference_source="Bagnold 1954; Walton 1988 text", tolerance=0.0,
                         tolerance_origin=origin + f" | rule: |n - 2| <= k stderr_n, z = {Z:g}; {K_RULE}",
                         deviation=n - 2.0, passed=bool(abs(n - 2.0) <= k * sn),
                         claim="Walton 1988: 'Bagnold's shear-rate dependence is only strictly valid for ... particles that collide with a constant coefficient of restitution'",
                         note=f"weighted fit of ln p_xy on ln gammadot over {m} points; {_fit_note(f, k)}"))
     else:
-        rows.append(row(name, tolerance_origin=origin, passed=False, note="needs >= 2 shear rates"))
+        rows.append(row(name, tolerance_origin=origin, passed=False, note="needs >= 2 shear rates",
+                        **BAGNOLD_CAT))
 
     # 2. the exponent tends to 2 as the particles become rigid.
     name = "rigid limit: |n - 2| smaller at K1 = 1e6 than at K1 = 1e4 (constant e)"
@@ -135,14 +149,15 @@ def extra_checks(ctx):
         a, b = abs(fs[0] - 2.0), abs(fh[0] - 2.0)
         comb = math.hypot(fs[1], fh[1])
         k = k_factor(Z, (fs[1], fs[3]), (fh[1], fh[3]))
-        rows.append(row(name, value=b, stderr=fh[1], reference=a, reference_stderr=fs[1],
+        rows.append(row(name, value=b, stderr=fh[1], reference=a, reference_stderr=fs[1], dof=fh[3],
+                        n_seeds=n_seeds(_group(ctx, "const_stiff")), **RIGID_CAT,
                         reference_source="simulation: group const_soft (K1 = 1e4, k* = 1e4 ... 1e2)",
                         tolerance=0.0, tolerance_origin=origin + f" | rule: |n_soft-2| - |n_stiff-2| > k*combined stderr, z = {Z:g}; {K_RULE}",
                         passed=bool(a - b > k * comb),
                         note=(f"n(K1=1e6) = {fh[0]:.4f} +- {fh[1]:.4f} ({_fit_note(fh)}); n(K1=1e4) = "
                               f"{fs[0]:.4f} +- {fs[1]:.4f} ({_fit_note(fs)}); k = {k:.2f}")))
     else:
-        rows.append(missing(name, origin, "groups const_soft and const_stiff"))
+        rows.append(missing(name, origin, "groups const_soft and const_stiff", **RIGID_CAT))
 
     # 3. velocity-dependent e: exponent below 2, and below the constant-e exponent.
     name = "e(v): exponent of p_xy(gammadot) below 2"
@@ -151,7 +166,8 @@ def extra_checks(ctx):
     fv = fits["var_stiff"]
     if fv:
         k = k_factor(Z, (fv[1], fv[3]))
-        rows.append(row(name, value=fv[0], stderr=fv[1], reference=2.0, reference_stderr=0.0,
+        rows.append(row(name, value=fv[0], stderr=fv[1], reference=2.0, reference_stderr=0.0, dof=fv[3],
+                        n_seeds=n_seeds(_group(ctx, "var_stiff")), category="paper_claim",
                         reference_source="Bagnold exponent 2", tolerance=0.0,
                         tolerance_origin=origin, deviation=fv[0] - 2.0,
                         passed=bool(2.0 - fv[0] > k * fv[1]),
@@ -160,7 +176,8 @@ def extra_checks(ctx):
         if fh:
             k2 = k_factor(Z, (fv[1], fv[3]), (fh[1], fh[3]))
             rows.append(row("e(v): exponent below the constant-e exponent (same K1)", value=fv[0],
-                            stderr=fv[1], reference=fh[0], reference_stderr=fh[1],
+                            stderr=fv[1], reference=fh[0], reference_stderr=fh[1], dof=fv[3],
+                            n_seeds=n_seeds(_group(ctx, "var_stiff")), category="paper_claim",
                             reference_source="simulation: group const_stiff", tolerance=0.0,
                             tolerance_origin=("qualitative claim; margin 0 (the difference removes any common "
                                               f"finite-stiffness effect) | rule: n_const - n_var > k*combined stderr, "
@@ -169,7 +186,8 @@ def extra_checks(ctx):
                             note=(f"difference {(fh[0] - fv[0]) / math.hypot(fv[1], fh[1]):.1f} combined "
                                   f"stderr (k = {k2:.2f})")))
     else:
-        rows.append(row(name, tolerance_origin=origin, passed=False, note="needs >= 2 shear rates"))
+        rows.append(row(name, tolerance_origin=origin, passed=False, note="needs >= 2 shear rates",
+                        category="paper_claim"))
 
     # 4. the minimum of S(nu) moves to lower nu with e(v).
     name = "e(v) moves the minimum of S(nu) to lower nu"
@@ -180,12 +198,13 @@ def extra_checks(ctx):
     if len(rc) >= 3 and len(rv) >= 3:
         vc, vv = vertex(rc), vertex(rv)
         if vc is None or vv is None:
-            rows.append(row(name, tolerance_origin=origin, passed=False,
+            rows.append(row(name, tolerance_origin=origin, passed=False, category="paper_claim",
                             note=f"the lowest S lies at an end of the nu range: const {vc}, e(v) {vv}"))
         else:
             comb = math.hypot(vc[1], vv[1])
             k = k_factor(Z, (vc[1], vc[2]), (vv[1], vv[2]))
             rows.append(row(name, value=vv[0], stderr=vv[1], reference=vc[0], reference_stderr=vc[1],
+                            dof=vv[2], n_seeds=n_seeds(rv), category="paper_claim",
                             reference_source="simulation: group nu_const (constant e = 0.8)", tolerance=0.0,
                             tolerance_origin=origin, deviation=vv[0] - vc[0],
                             passed=bool(vc[0] - vv[0] > k * comb),
@@ -194,5 +213,5 @@ def extra_checks(ctx):
                                   f"difference {(vc[0] - vv[0]) / comb if comb > 0 else math.inf:.1f} "
                                   f"combined stderr (k = {k:.2f})")))
     else:
-        rows.append(missing(name, origin, "groups nu_const and nu_var"))
+        rows.append(missing(name, origin, "groups nu_const and nu_var", category="paper_claim"))
     return rows

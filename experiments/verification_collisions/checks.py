@@ -23,14 +23,33 @@ L1_ORIGIN = ("Kratos' rule: relative L1 < 10 % against the digitized curve (REFE
              "digitization error is a few % (reference_data/chung_ooi_2011/metadata.toml)")
 L1_FULL_ONLY = "needs every digitized abscissa: full profile only"
 
+# Categories (experiments/README.md "Categories and verdicts"). The closed forms and digitized
+# curves are Chung & Ooi's benchmark. The normal restitution of the oblique tests is not: tests 4
+# and 6 bisect the input restitution with the engine until a head-on rebound gives the benchmark's
+# e, so scoring e_n against that e echoes the calibration; test 5 is elastic (e = 1), so its e_n = 1
+# is the energy conservation of an undamped contact.
+BENCHMARK = "benchmark"
+RESTITUTION_CATEGORY = {
+    "t4": ("calibration", "the input restitution 0.97992 was bisected with the engine until a head-on "
+                          "rebound gave the benchmark's e = 0.98 (experiment.toml): an echo of that input"),
+    "t5": ("invariant", "e = 1, no damping: e_n = 1 is the energy conservation of an elastic contact"),
+    "t6": ("calibration", "the input restitution 0.436348 was bisected with the engine until a head-on "
+                          "rebound gave the benchmark's e = 0.5 (experiment.toml): an echo of that input"),
+}
+TEST3_REASON = ("Chung & Ooi's test 3 is this comparison; the input e sets the damping through the "
+                "law's closed form (not fitted with the engine), so the rebound tests the contact law "
+                "and the integrator")
+
 
 def _by_group(ctx, group):
     return [r for r in ctx.records if r.point.group == group and r.ok]
 
 
-def _rel_row(ctx, check, value, reference, tol, origin, source, at, scored=True, note=""):
+def _rel_row(ctx, check, value, reference, tol, origin, source, at, scored=True, note="",
+             category=BENCHMARK, category_reason=""):
     dev = abs(value - reference) / abs(reference)
     return ctx.make_row(check, value=value, reference=reference, reference_source=source,
+                        category=category, category_reason=category_reason,
                         tolerance=tol, tolerance_origin=origin, deviation=dev,
                         passed=(dev <= tol) if scored else None, at=at, kind="closed_form",
                         group=check.split(" @ ")[0], note=note)
@@ -39,7 +58,7 @@ def _rel_row(ctx, check, value, reference, tol, origin, source, at, scored=True,
 def _l1_row(ctx, check, sim_rows, key, qty, ref_rows, source, scored, note="", interpolate=False):
     """Relative L1 of the engine's `qty` against digitized (x, y) rows."""
     if ctx.profile != "full":
-        return ctx.make_row(check, skipped=True, passed=None, tolerance_origin=L1_ORIGIN,
+        return ctx.make_row(check, skipped=True, passed=None, tolerance_origin=L1_ORIGIN, category=BENCHMARK,
                             kind="curve_l1", note=L1_FULL_ONLY)
     sim, ref, missing = [], [], []
     ordered = sorted(sim_rows, key=lambda v: v[key])
@@ -56,9 +75,11 @@ def _l1_row(ctx, check, sim_rows, key, qty, ref_rows, source, scored, note="", i
         ref.append(y)
     if missing or not ref:
         return ctx.make_row(check, passed=False if scored else None, tolerance_origin=L1_ORIGIN,
+                            category=BENCHMARK,
                             kind="curve_l1", note=f"no engine point at the digitized abscissa(e) {missing}")
     l1 = D.relative_l1(sim, ref)
     return ctx.make_row(check, value=l1, reference=0.0, reference_source=source, tolerance=L1_TOL,
+                        category=BENCHMARK,
                         tolerance_origin=L1_ORIGIN + ("" if scored else " | report only: recorded, not scored"),
                         deviation=l1, passed=(l1 < L1_TOL) if scored else None, kind="curve_l1",
                         note=f"{len(ref)} digitized points" + (f"; {note}" if note else ""))
@@ -75,9 +96,10 @@ def _interp(ordered, key, qty, x):
 def _normal_restitution(ctx, group, vals, key, at_fmt):
     """The oblique tests' closed forms assume the benchmark's e: score the measured one."""
     e = D.BENCHMARK_E[group]
+    cat, why = RESTITUTION_CATEGORY[group]
     return [_rel_row(ctx, f"test {group[1]} normal restitution @ {at_fmt.format(d[key])}", d["e_n"], e,
                      RESTITUTION_TOL, RESTITUTION_ORIGIN, f"{D.SOURCE} test {group[1]}: e = {e:g} (PROVENANCE.md)",
-                     at_fmt.format(d[key])) for d in vals]
+                     at_fmt.format(d[key]), category=cat, category_reason=why) for d in vals]
 
 
 def _test3(ctx):
@@ -87,7 +109,8 @@ def _test3(ctx):
             d = D.test3(r)
             rows.append(_rel_row(ctx, f"test 3 restitution, {law} @ e={d['e_in']:g}", d["e_out"], d["e_in"],
                                  RESTITUTION_TOL, RESTITUTION_ORIGIN,
-                                 f"{D.SOURCE} test 3: the measured restitution equals the input e", f"e={d['e_in']:g}"))
+                                 f"{D.SOURCE} test 3: the measured restitution equals the input e", f"e={d['e_in']:g}",
+                                 category_reason=TEST3_REASON))
     return rows
 
 

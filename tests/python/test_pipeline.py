@@ -116,6 +116,7 @@ theory = [{ model = "lun1984", g0 = "carnahan-starling" }, { model = "gd1999", s
 
 [[check]]
 name = "U minimum"
+category = "paper_claim"
 kind = "minimum_location"
 quantity = "S"
 x = "particles.solids_fraction"
@@ -125,6 +126,7 @@ tolerance_origin = "toy"
 
 [[check]]
 name = "S vs lun"
+category = "theory"
 kind = "theory_deviation"
 quantity = "S"
 theory = { model = "lun1984", g0 = "carnahan-starling" }
@@ -133,6 +135,7 @@ tolerance_origin = "toy: the fake engine is 5 % above the fake theory"
 
 [[check]]
 name = "lower e lower S"
+category = "paper_claim"
 kind = "monotonic"
 quantity = "S"
 over = "contact.restitution"
@@ -141,6 +144,7 @@ tolerance_origin = "toy"
 
 [[check]]
 name = "kinetic dominates"
+category = "invariant"
 kind = "greater_than"
 greater = "S_kinetic"
 lesser = "S_contact"
@@ -418,6 +422,7 @@ def test_agreement_pairs_points_that_differ_in_one_parameter(env):
 
         [[check]]
         name = "stiffness"
+        category = "invariant"
         kind = "agreement"
         quantity = "S"
         vary = "contact.k_star"
@@ -456,7 +461,8 @@ def test_experiment_hooks_add_checks_and_replace_plots(env):
         def extra_checks(ctx):
             s = [r.value("S")[0] for r in ctx.records if r.ok]
             return [ctx.make_row("max S", value=max(s), reference=1.0, reference_source="toy",
-                                 tolerance=0.0, tolerance_origin="toy", passed=max(s) < 1.0)]
+                                 tolerance=0.0, tolerance_origin="toy", passed=max(s) < 1.0,
+                                 category="benchmark")]
         '''))
     (d / "plot.py").write_text("def plot(ctx):\n    raise RuntimeError('broken figure')\n")
     rows = run_experiment("toy", "quick", experiments_dir=env["exps"], reports_dir=env["reports"])

@@ -44,7 +44,8 @@ def _record(mean, stderr, dof):
 def _theory_rows(rec):
     exp = SimpleNamespace(name="toy", references={})
     check = {"name": "S vs theory", "kind": "theory_deviation", "quantity": "S", "z": 2.0,
-             "tolerance": 0.0, "tolerance_origin": "test", "theory": {"model": "lun1984"}}
+             "tolerance": 0.0, "tolerance_origin": "test", "theory": {"model": "lun1984"},
+             "category": "theory"}
     cx = checks._Ctx(exp, check, theory=lambda spec, q, e, nu: 1.0)
     return checks.theory_deviation(cx, [rec])
 

@@ -54,17 +54,45 @@ def k_factor(z: float, *errors: tuple[float, float | None]) -> float:
     return float(stats.t.ppf(stats.norm.cdf(z), nu))
 
 
+def verdict_of(passed: bool | None, skipped: bool = False) -> str:
+    """The verdict a row gets from `passed` unless it states its own: pass, fail, report
+    (recorded, never scored) or skipped (not evaluated in this profile)."""
+    if skipped:
+        return "skipped"
+    return {True: "pass", False: "fail", None: "report"}[passed]
+
+
 def make_row(exp: str, check: str, *, value=None, stderr=None, reference=None, reference_stderr=None,
              reference_source="", tolerance=None, tolerance_origin="", passed=None, note="",
-             deviation=None, kind="", group=None, at="", skipped=False, claim="") -> dict[str, Any]:
+             deviation=None, kind="", group=None, at="", skipped=False, claim="", category=None,
+             category_reason="", verdict=None, n_seeds=1, dof=None) -> dict[str, Any]:
     """One scorecard line. `group` is the check's declared name (a check gives one line per point
-    or pair, `check` = "<group> @ <at>"); `skipped` marks a check not evaluated in this profile."""
+    or pair, `check` = "<group> @ <at>"); `skipped` marks a check not evaluated in this profile.
+
+    `category` says what the line tests (config.CATEGORIES; the runner refuses a checks.py row
+    without one), `verdict` defaults to the one `passed` implies (verdict_of), `n_seeds` is the
+    number of independent replicas (seeds) behind the value (1: a single run), `dof` the
+    effective degrees of freedom of the value's stderr (None: exact, or not known)."""
     return {"experiment": exp, "check": check, "group": group or check, "at": at, "kind": kind,
-            "skipped": skipped, "claim": claim, "value": value, "stderr": stderr,
+            "skipped": skipped, "claim": claim, "category": category,
+            "category_reason": category_reason,
+            "verdict": verdict or verdict_of(passed, skipped), "value": value, "stderr": stderr,
+            "dof": None if dof is None else float(dof), "n_seeds": n_seeds,
             "reference": reference, "reference_stderr": reference_stderr,
             "reference_source": reference_source, "tolerance": tolerance,
             "tolerance_origin": tolerance_origin, "deviation": deviation, "passed": passed,
             "note": note}
+
+
+def n_seeds(recs: list[Record]) -> int:
+    """Independent replicas behind a value computed from `recs`: the smallest number of points that
+    differ only in `scene.seed` (1 for a single run, or for points that differ in anything else)."""
+    groups: dict[tuple, int] = defaultdict(int)
+    for i, r in enumerate(recs):
+        flat = getattr(r.point, "flat", None)
+        key = (i,) if flat is None else tuple(sorted((k, repr(v)) for k, v in flat.items() if k != "scene.seed"))
+        groups[key] += 1
+    return min(groups.values()) if groups else 1
 
 
 class _Ctx:
@@ -90,7 +118,8 @@ class _Ctx:
             src = f"{src}; claim: {c['source']}" if src else f"claim: {c['source']}"
         name = c["name"] + (f" @ {suffix}" if suffix else "")
         return make_row(self.exp.name, name, kind=c["kind"], tolerance=self.tol, group=c["name"], at=suffix,
-                        claim=c.get("source", ""),
+                        claim=c.get("source", ""), category=c.get("category"),
+                        category_reason=c.get("category_reason", ""),
                         tolerance_origin=origin, reference_source=src, **kw)
 
     def failed(self, suffix: str, note: str) -> dict[str, Any]:
@@ -153,8 +182,9 @@ def theory_deviation(cx: _Ctx, recs: list[Record]) -> list[dict]:
             # plateau = false: the extrapolated SE^2 is > 2x that of the 8-15-block level
             # (stats/block_average.hpp), a weak hint that the run is short for its correlation time
             note += "; stderr extrapolation > 2x the blocked variance (no plateau)"
-        rows.append(cx.row(r.id, rule, value=v, stderr=s, reference=ref, deviation=dev,
-                           reference_source=cx.theory_source(spec), passed=cx.verdict(ok), note=note))
+        rows.append(cx.row(r.id, rule, value=v, stderr=s, reference=ref, deviation=dev, dof=dof,
+                           n_seeds=n_seeds([r]), reference_source=cx.theory_source(spec),
+                           passed=cx.verdict(ok), note=note))
     return rows
 
 
@@ -203,6 +233,8 @@ def minimum_location(cx: _Ctx, recs: list[Record]) -> list[dict]:
                 f"{margin_hi:.1f} combined stderr (k = {k_lo:.2f}, {k_hi:.2f})"
                 + ("" if interior else "; minimum at an end"))
         rows.append(cx.row(label, rule, value=xm, stderr=xs, reference=[lo, hi],
+                           dof=combined_dof(*zip(s[i - 1:i + 2], d[i - 1:i + 2])) if interior else None,
+                           n_seeds=n_seeds(part),
                            reference_source="range stated by the claim", passed=cx.verdict(ok),
                            note=note))
     if not rows:
@@ -273,7 +305,8 @@ def monotonic(cx: _Ctx, recs: list[Record]) -> list[dict]:
         for x0, x1 in zip(xs, xs[1:]):
             (b, sb, db), (a, sa, da) = agg[x0], agg[x1]
             rows.append(cx.row(f"{over}={x1:g} vs {x0:g} (mean over {len(common)} points)", rule,
-                               value=a, stderr=sa, reference=b, reference_stderr=sb,
+                               value=a, stderr=sa, reference=b, reference_stderr=sb, dof=da,
+                               n_seeds=n_seeds([levels[x1][k] for k in common]),
                                reference_source=src,
                                passed=cx.verdict(_ordered(cx, a, sa, b, sb, sign, da, db))))
         return rows
@@ -286,7 +319,7 @@ def monotonic(cx: _Ctx, recs: list[Record]) -> list[dict]:
                 rows.append(cx.failed(r1.id, str(exc)))
                 continue
             rows.append(cx.row(f"{r1.id} vs {over}={_num(r0.point.get(over)):g}", rule, value=a,
-                               stderr=sa, reference=b, reference_stderr=sb,
+                               stderr=sa, reference=b, reference_stderr=sb, dof=da, n_seeds=n_seeds([r1]),
                                reference_source=f"{src}: {r0.id}",
                                passed=cx.verdict(_ordered(cx, a, sa, b, sb, sign, da, db))))
     if not rows:
@@ -310,6 +343,7 @@ def greater_than(cx: _Ctx, recs: list[Record]) -> list[dict]:
             rows.append(cx.failed(r.id, str(exc)))
             continue
         rows.append(cx.row(r.id, rule, value=a, stderr=sa, reference=b, reference_stderr=sb,
+                           dof=r.dof(ga), n_seeds=n_seeds([r]),
                            reference_source=f"simulation: {le} at the same point",
                            passed=cx.verdict(_ordered(cx, a, sa, b, sb, 1.0, r.dof(ga), r.dof(le))),
                            note=f"{ga}/{le} = {a / b:.3g}" if b else ""))
@@ -342,6 +376,7 @@ def agreement(cx: _Ctx, recs: list[Record]) -> list[dict]:
             ok = abs(a - b) <= cx.tol * abs(b) + k * math.hypot(sa, sb)
             dev = (a - b) / b if b else None
             rows.append(cx.row(t.id, rule, value=a, stderr=sa, reference=b, reference_stderr=sb,
+                               dof=t.dof(q), n_seeds=n_seeds([t]),
                                reference_source=f"simulation: {ref.id}", deviation=dev,
                                passed=cx.verdict(ok),
                                note=(f"difference {dev:+.1%}, {abs(a - b) / math.hypot(sa, sb):.1f} "

@@ -10,8 +10,20 @@ from .errors import ConfigError
 
 CHECK_KINDS = ("theory_deviation", "minimum_location", "monotonic", "greater_than", "agreement")
 
+# What a check tests (experiments/README.md, "Categories and verdicts"). Every declared check and
+# every checks.py row names one. The scorecard counts them apart, in this order; calibration lines
+# are shown but not counted. PIPELINE is the runner's own bookkeeping (all points ran, a
+# configuration or hook error) and cannot be declared.
+CATEGORIES = ("paper_claim", "theory", "benchmark", "invariant", "calibration")
+PIPELINE = "pipeline"
+VERDICTS = ("pass", "fail", "contradicts", "unresolved", "report", "skipped")
+# The `passed` each verdict implies: True passes, False fails the run, None is recorded only.
+VERDICT_PASSED = {"pass": True, "fail": False, "contradicts": False, "unresolved": False,
+                  "report": None, "skipped": None}
+
 _COMMON_CHECK_KEYS = {"name", "kind", "quantity", "where", "groups", "tolerance",
-                      "tolerance_origin", "z", "report_only", "profiles", "source", "ignore"}
+                      "tolerance_origin", "z", "report_only", "profiles", "source", "ignore",
+                      "category", "category_reason"}
 _KIND_KEYS = {
     "theory_deviation": {"theory"},
     "minimum_location": {"x", "range"},
@@ -187,6 +199,10 @@ def _validate_check(path, i, c, profiles, groups) -> dict:
     missing = sorted(k for k in required if k not in c)
     if missing:
         raise _fail(path, where, f"kind {kind!r} requires key(s) {missing}")
+    check_category(path, where, c.get("category"))
+    reason = c.get("category_reason")
+    if reason is not None and (not isinstance(reason, str) or not reason.strip()):
+        raise _fail(path, f"{where}.category_reason", f"must be a non-empty string, got {reason!r}")
     origin = c.get("tolerance_origin")
     if not isinstance(origin, str) or not origin.strip():
         raise _fail(path, f"{where}.tolerance_origin",
@@ -219,6 +235,20 @@ def _validate_check(path, i, c, profiles, groups) -> dict:
             raise _fail(path, f"{where}.aggregate", f"{c['aggregate']!r}: allowed 'none', 'mean'")
     c["where"] = _validate_where(path, f"{where}.where", c.get("where", {}))
     return c
+
+
+def check_category(path, where, category) -> str:
+    """The category of a declared check or of a checks.py row: one of CATEGORIES, or a
+    ConfigError naming the file, the experiment's check and what is allowed."""
+    if category is None:
+        raise _fail(path, f"{where}.category",
+                    f"missing: every check must say what it tests, one of {list(CATEGORIES)} "
+                    "(experiments/README.md, 'Categories and verdicts')")
+    if category not in CATEGORIES:
+        raise _fail(path, f"{where}.category",
+                    f"{category!r} is not a category; allowed: {list(CATEGORIES)}"
+                    + (" ('pipeline' is the runner's own)" if category == PIPELINE else ""))
+    return category
 
 
 def _validate_where(path, where, w) -> dict:

@@ -51,7 +51,7 @@ def select(experiments_dir: pathlib.Path, names: list[str] | None) -> list[pathl
 def _config_row(name: str, msg: str) -> dict:
     return checks_mod.make_row(name, "configuration", passed=False, note=msg,
                                tolerance_origin="an experiment must load and resolve to run at all",
-                               kind="configuration")
+                               kind="configuration", category=config.PIPELINE)
 
 
 def _points_row(name: str, records: list[Record]) -> dict:
@@ -62,7 +62,7 @@ def _points_row(name: str, records: list[Record]) -> dict:
                                reference=len(records), reference_source="the sweep declared in experiment.toml",
                                tolerance=0, tolerance_origin="every declared point must run; a failed "
                                "point is never dropped silently", passed=not bad, note=note,
-                               kind="points")
+                               kind="points", category=config.PIPELINE)
 
 
 def short_error(err: str, limit: int = 240) -> str:
@@ -89,14 +89,31 @@ def _write_points_csv(path: pathlib.Path, records: list[Record], keys: dict[int,
                         keys[id(r)], *[r.point.params.get(p, "") for p in params], *vals])
 
 
-def _validated_hook_row(exp_name: str, row: dict) -> dict:
+def _validated_hook_row(exp: config.Experiment, row: dict) -> dict:
     """A row from checks.py obeys the same rules as a declared check: it says where its
-    tolerance comes from, or it fails."""
-    base = checks_mod.make_row(exp_name, str(row.get("check", "checks.py row")))
+    tolerance comes from, or it fails; it names its category, or it is a configuration error
+    (kind "configuration": the run exits 2) naming the experiment and the check."""
+    base = checks_mod.make_row(exp.name, str(row.get("check", "checks.py row")))
     base.update(row)
+    if "verdict" not in row:
+        base["verdict"] = checks_mod.verdict_of(base["passed"], bool(base.get("skipped")))
     if not str(base.get("tolerance_origin") or "").strip():
         base["passed"] = False
+        base["verdict"] = "fail"
         base["note"] = (base.get("note", "") + " | checks.py row without tolerance_origin").strip(" |")
+    try:
+        config.check_category(exp.directory / "checks.py", f"row {base['check']!r}", base.get("category"))
+        if base["verdict"] not in config.VERDICTS:
+            raise ConfigError(f"{exp.directory / 'checks.py'}: row {base['check']!r}: verdict "
+                              f"{base['verdict']!r} is not one of {list(config.VERDICTS)}")
+        if config.VERDICT_PASSED[base["verdict"]] is not base["passed"]:
+            raise ConfigError(f"{exp.directory / 'checks.py'}: row {base['check']!r}: verdict "
+                              f"{base['verdict']!r} needs passed = {config.VERDICT_PASSED[base['verdict']]}, "
+                              f"got {base['passed']!r}")
+    except ConfigError as exc:
+        _log(f"configuration error: {exc}")
+        base.update(passed=False, verdict="fail", kind="configuration", category=config.PIPELINE,
+                    note=f"configuration error: {exc}" + (f" | {base['note']}" if base.get("note") else ""))
     return base
 
 
@@ -119,13 +136,14 @@ def _score_experiment(exp: config.Experiment, profile: str, records: list[Record
     def hook_failed(filename: str, exc: Exception) -> dict:
         where = traceback.format_exc(limit=3).splitlines()[-2].strip()
         return checks_mod.make_row(exp.name, f"{filename} hook", passed=False, kind="hook",
+                                   category=config.PIPELINE,
                                    tolerance_origin="an experiment's own Python must run without error",
                                    note=f"{type(exc).__name__}: {exc} | {where}")
 
     try:
         mod = hooks.load(exp, "checks.py")
         if mod is not None and hasattr(mod, "extra_checks"):
-            rows += [_validated_hook_row(exp.name, r) for r in (mod.extra_checks(ctx) or [])]
+            rows += [_validated_hook_row(exp, r) for r in (mod.extra_checks(ctx) or [])]
     except Exception as exc:
         rows.append(hook_failed("checks.py", exc))
     try:
@@ -193,13 +211,14 @@ def _run(paths: list[pathlib.Path], profile: str, reports_dir: pathlib.Path, exe
             exp_rows = _score_experiment(exp, profile, records, ident.exe, out_dir)
         except Exception as exc:  # one broken experiment must not take the others down
             exp_rows = [_points_row(exp.name, records), checks_mod.make_row(
-                exp.name, "scoring", passed=False, kind="scoring",
+                exp.name, "scoring", passed=False, kind="scoring", category=config.PIPELINE,
                 tolerance_origin="scoring and plotting must run without error",
                 note=f"{type(exc).__name__}: {exc}")]
             _log(f"{exp.name}: scoring failed:\n{traceback.format_exc()}")
         (out_dir / "checks.json").write_text(json.dumps(scorecard._clean(exp_rows), indent=1,
                                                         ensure_ascii=False) + "\n")
         rows += exp_rows
+        config_error |= any(r.get("kind") == "configuration" for r in exp_rows)
 
     header = {
         "profile": profile,
@@ -234,12 +253,15 @@ def reproduce(profile: str = "full", names: list[str] | None = None, *, experime
     rows, header, config_error = _run(select(exp_dir, names), profile, rep_dir,
                                       pathlib.Path(exe) if exe else None, jobs)
     scorecard.write(rep_dir / "scorecard.json", rep_dir / "scorecard.md", header, rows)
+    # Every line whose passed is False fails the run, calibration lines included: they are not
+    # counted as results, but a calibration that no longer holds breaks the lines that rely on it
+    # (experiments/README.md, "Categories and verdicts").
     failed = [r for r in rows if r["passed"] is False]
-    n_pass = sum(r["passed"] is True for r in rows)
-    print(f"scorecard: {n_pass} passed, {len(failed)} failed, "
-          f"{sum(r['passed'] is None for r in rows)} reported only -> {rep_dir / 'scorecard.md'}")
+    print(f"scorecard: {scorecard.headline(rows, markdown=False)} -> {rep_dir / 'scorecard.md'}")
     for r in failed:
-        print(f"FAILED {r['experiment']}: {r['check']}" + (f" ({r['note']})" if r.get("note") else ""))
+        cat = r.get("category")
+        print(f"FAILED {r['experiment']}: {r['check']}" + (f" [{cat}]" if cat else "")
+              + (f" ({r['note']})" if r.get("note") else ""))
     if config_error:
         return 2
     return 1 if failed else 0
