@@ -492,3 +492,150 @@ def test_a_misspelt_sweep_axis_fails_the_check_with_its_name(env):
     rows = run_experiment("toy", "quick", experiments_dir=env["exps"], reports_dir=env["reports"])
     u = [r for r in rows if r["check"].startswith("U minimum")]
     assert len(u) == 1 and u[0]["passed"] is False and "'particles.solid_fraction'" in u[0]["note"]
+
+
+# --- categories, verdicts and the scorecard's counts (issue #17) -------------------------------
+
+def test_check_without_a_known_category_is_a_configuration_error_naming_it(env):
+    write_experiment(env["exps"], EXPERIMENT.replace('name = "S vs lun"\ncategory = "theory"\n', 'name = "S vs lun"\n'))
+    with pytest.raises(ConfigError, match=r"toy/experiment.toml: check\[1\] \('S vs lun'\)\.category: missing"):
+        config.load(env["exps"] / "toy")
+    out = reproduce(env, cli=True)
+    assert out.returncode == 2 and "S vs lun" in out.stderr and "category" in out.stderr
+    for bad in ("paper", "pipeline", "Theory"):
+        write_experiment(env["exps"], EXPERIMENT.replace('category = "theory"', f'category = "{bad}"'))
+        with pytest.raises(ConfigError, match=rf"toy/experiment.toml: check\[1\] \('S vs lun'\)\.category: "
+                                              rf"'{bad}' is not a category; allowed: \['paper_claim'"):
+            config.load(env["exps"] / "toy")
+    write_experiment(env["exps"], EXPERIMENT.replace('category = "theory"', 'category = "theory"\ncategory_reason = ""'))
+    with pytest.raises(ConfigError, match="category_reason: must be a non-empty string"):
+        config.load(env["exps"] / "toy")
+
+
+def test_checks_py_row_without_a_known_category_is_a_configuration_error(env):
+    (env["exps"] / "toy" / "checks.py").write_text(textwrap.dedent('''
+        def extra_checks(ctx):
+            return [ctx.make_row("no category", tolerance_origin="toy", passed=True),
+                    ctx.make_row("bad category", tolerance_origin="toy", passed=True, category="claim"),
+                    ctx.make_row("bad verdict", tolerance_origin="toy", passed=True, category="theory",
+                                 verdict="unresolved"),
+                    ctx.make_row("fine", tolerance_origin="toy", passed=True, category="benchmark")]
+        '''))
+    out = reproduce(env)
+    assert out.returncode == 2, out.stdout + out.stderr
+    by = {r["check"]: r for r in scorecard(env)["checks"]}
+    for name in ("no category", "bad category", "bad verdict"):
+        r = by[name]
+        assert r["passed"] is False and r["kind"] == "configuration" and r["category"] == "pipeline", r
+        assert "toy/checks.py" in r["note"] and repr(name) in r["note"], r["note"]
+        assert "FAILED toy: " + name in out.stdout
+    assert "missing" in by["no category"]["note"] and "'claim' is not a category" in by["bad category"]["note"]
+    assert "needs passed = False" in by["bad verdict"]["note"]
+    assert by["fine"]["passed"] is True and by["fine"]["category"] == "benchmark"
+
+
+def test_every_row_has_category_verdict_n_seeds_dof_and_the_json_counts_them(env):
+    assert reproduce(env).returncode == 0
+    card = scorecard(env)
+    rows = card["checks"]
+    for r in rows:
+        for k in ("category", "verdict", "n_seeds", "dof"):
+            assert k in r, (k, r)
+        assert r["verdict"] in config.VERDICTS and r["n_seeds"] == 1
+        assert r["dof"] is None  # the fake engine states no dof
+    assert card["counted_categories"] == ["paper_claim", "theory", "benchmark", "invariant"]
+    assert list(card["counts"]) == [*config.CATEGORIES, "pipeline"]
+    expect: dict = {}
+    for r in rows:
+        expect.setdefault(r["category"], {}).setdefault(r["verdict"], 0)
+        expect[r["category"]][r["verdict"]] += 1
+    assert {c: v for c, v in card["counts"].items() if v} == expect
+    # the toy declares U minimum and lower e lower S as paper claims (one line each), S vs lun as
+    # theory (5 points), kinetic dominates as an invariant (1 point); the runner adds one line
+    assert card["counts"]["paper_claim"] == {"pass": 2}
+    assert card["counts"]["theory"] == {"pass": 5}
+    assert card["counts"]["invariant"] == {"pass": 1}
+    assert card["counts"]["benchmark"] == {} and card["counts"]["calibration"] == {}
+    assert card["counts"]["pipeline"] == {"pass": 1}
+    by = {r["check"]: r for r in rows}
+    assert by["all sweep points ran"]["category"] == "pipeline"
+    assert by["U minimum @ curve"]["category"] == "paper_claim" and by["U minimum @ curve"]["verdict"] == "pass"
+
+
+def test_headline_reports_paper_claims_first_then_theory_benchmark_invariant(env):
+    out = reproduce(env)
+    assert out.returncode == 0
+    md = (env["reports"] / "scorecard.md").read_text()
+    head = md.split("## toy")[0]
+    assert "**Paper claims (statements of Walton 1988): 2 passed.**" in head
+    order = [head.index(s) for s in ("Paper claims", "- Theory: 5 passed", "- Benchmarks: none",
+                                     "- Invariants: 1 passed", "- Calibration: 0 line(s) shown, not counted",
+                                     "- Pipeline bookkeeping: 1 passed")]
+    assert order == sorted(order), head
+    line = next(ln for ln in out.stdout.splitlines() if ln.startswith("scorecard:"))
+    assert line.index("Paper claims") < line.index("Theory") < line.index("Benchmarks") < line.index("Invariants")
+    assert "### S vs lun — 5 pass" in md and "- category: `theory`" in md
+
+
+CALIBRATION = '''
+[[check]]
+name = "calibrated S"
+category = "calibration"
+category_reason = "toy: the input was tuned to give this value"
+kind = "theory_deviation"
+quantity = "S"
+theory = { model = "lun1984", g0 = "carnahan-starling" }
+tolerance = TOL
+tolerance_origin = "toy"
+'''
+
+
+def test_calibration_lines_are_shown_not_counted_but_a_failed_one_fails_the_run(env):
+    write_experiment(env["exps"], EXPERIMENT + CALIBRATION.replace("TOL", "0.1"))
+    out = reproduce(env)
+    assert out.returncode == 0, out.stdout
+    card = scorecard(env)
+    cal = [r for r in card["checks"] if r["category"] == "calibration"]
+    assert len(cal) == 5 and all(r["verdict"] == "pass" for r in cal)
+    assert card["counts"]["calibration"] == {"pass": 5}
+    md = (env["reports"] / "scorecard.md").read_text()
+    head = md.split("## toy")[0]
+    # not counted: the results' tallies are those without the calibration check
+    assert "**Paper claims (statements of Walton 1988): 2 passed.**" in head
+    assert "- Theory: 5 passed" in head and "- Calibration: 5 line(s) shown, not counted" in head
+    assert "no longer hold" not in head
+    assert "| curve[restitution=0.8,solids_fraction=0.1] |" in md and "### calibrated S — 5 pass" in md
+    # a calibration that no longer holds: still not counted as a result, but the run fails
+    write_experiment(env["exps"], EXPERIMENT + CALIBRATION.replace("TOL", "0.01"))
+    out = reproduce(env)
+    assert out.returncode == 1
+    assert "FAILED toy: calibrated S @ curve[restitution=0.8,solids_fraction=0.1] [calibration]" in out.stdout
+    head = (env["reports"] / "scorecard.md").read_text().split("## toy")[0]
+    assert "**Paper claims (statements of Walton 1988): 2 passed.**" in head
+    assert "- Calibration: 5 line(s) shown, not counted (echoes of a calibrated input); 5 no longer hold(s)" in head
+    # report-only calibration lines never fail it
+    write_experiment(env["exps"], EXPERIMENT + CALIBRATION.replace("TOL", "0.01") + "report_only = true\n")
+    assert reproduce(env).returncode == 0
+    assert scorecard(env)["counts"]["calibration"] == {"report": 5}
+
+
+def test_n_seeds_counts_points_that_differ_only_in_the_seed(env):
+    text = EXPERIMENT + textwrap.dedent('''
+        [[sweep]]
+        name = "replicas"
+        params = { "contact.restitution" = [0.7], "scene.seed" = [1, 2, 3] }
+        ''')
+    write_experiment(env["exps"], text)
+    (env["exps"] / "toy" / "checks.py").write_text(textwrap.dedent('''
+        from bagnold_pipeline.checks import n_seeds
+        def extra_checks(ctx):
+            reps = [r for r in ctx.records if r.point.group == "replicas"]
+            return [ctx.make_row("replicas", tolerance_origin="toy", passed=True, category="invariant",
+                                 n_seeds=n_seeds(reps)),
+                    ctx.make_row("mixed", tolerance_origin="toy", passed=True, category="invariant",
+                                 n_seeds=n_seeds(ctx.records))]
+        '''))
+    rows = run_experiment("toy", "quick", experiments_dir=env["exps"], reports_dir=env["reports"])
+    by = {r["check"]: r for r in rows}
+    assert by["replicas"]["n_seeds"] == 3 and by["mixed"]["n_seeds"] == 1
+    assert all(r["n_seeds"] == 1 for r in rows if r["check"].startswith("S vs lun @ curve"))
