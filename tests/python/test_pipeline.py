@@ -639,3 +639,15 @@ def test_n_seeds_counts_points_that_differ_only_in_the_seed(env):
     by = {r["check"]: r for r in rows}
     assert by["replicas"]["n_seeds"] == 3 and by["mixed"]["n_seeds"] == 1
     assert all(r["n_seeds"] == 1 for r in rows if r["check"].startswith("S vs lun @ curve"))
+
+
+def test_every_repository_experiment_readme_names_its_paper_claim_checks():
+    for d in config.discover(ROOT / "experiments"):
+        exp = config.load(d)
+        text = (d / "README.md").read_text()
+        assert "## Paper statements scored" in text, d.name
+        section = text.split("## Paper statements scored", 1)[1].split("\n## ", 1)[0]
+        for c in exp.checks:
+            assert c["category"] in config.CATEGORIES
+            if c["category"] == "paper_claim":
+                assert f"`{c['name']}`" in section, (d.name, c["name"])
