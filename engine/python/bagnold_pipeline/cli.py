@@ -47,8 +47,11 @@ def _list(args) -> int:
         cached = sum(cache.lookup(point_key(pt.text, ident)) is not None for pt in pts) if ident else 0
         groups = ", ".join(f"{g}: {sum(pt.group == g for pt in pts)}"
                            for g in dict.fromkeys(pt.group for pt in pts))
+        cats = ", ".join(f"{c} {n}" for c in config.CATEGORIES
+                         if (n := sum(k["category"] == c for k in exp.checks)))
         print(f"{exp.name}: {exp.title}\n  profile {args.profile}: {len(pts)} points ({cached} cached) "
-              f"[{groups}], {len(exp.checks)} checks")
+              f"[{groups}], {len(exp.checks)} declared checks" + (f" ({cats})" if cats else "")
+              + ("; checks.py adds its own" if (exp.directory / "checks.py").is_file() else ""))
     return rc
 
 

@@ -234,9 +234,9 @@ def run_experiment(name: str, profile: str = "quick", *, experiments_dir=None, r
                    exe=None, jobs: int | None = None) -> list[dict]:
     """Run one experiment (cached, parallel), write reports/<name>/, return its scorecard rows.
 
-    Each row has experiment, check, value, stderr, reference, reference_source, tolerance,
-    tolerance_origin, passed (True/False, None for report-only), note. Does not write the global
-    scorecard. Raises ConfigError for an unknown experiment or a missing engine.
+    Each row has experiment, check, value, stderr, dof, n_seeds, reference, reference_source,
+    tolerance, tolerance_origin, category, verdict, passed (True/False, None for report-only or
+    skipped), note. Does not write the global scorecard. Raises ConfigError for an unknown experiment or a missing engine.
     """
     exp_dir = pathlib.Path(experiments_dir or DEFAULT_EXPERIMENTS)
     rep_dir = pathlib.Path(reports_dir or DEFAULT_REPORTS)
@@ -247,7 +247,7 @@ def run_experiment(name: str, profile: str = "quick", *, experiments_dir=None, r
 def reproduce(profile: str = "full", names: list[str] | None = None, *, experiments_dir=None,
               reports_dir=None, exe=None, jobs: int | None = None) -> int:
     """The `make reproduce` entry point; returns the process exit code (0 all checks pass,
-    1 some check failed, 2 a configuration error)."""
+    1 some line failed, calibration lines included, 2 a configuration error)."""
     exp_dir = pathlib.Path(experiments_dir or DEFAULT_EXPERIMENTS)
     rep_dir = pathlib.Path(reports_dir or DEFAULT_REPORTS)
     rows, header, config_error = _run(select(exp_dir, names), profile, rep_dir,
