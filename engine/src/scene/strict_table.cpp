@@ -16,6 +16,11 @@ std::string describe(const toml::node& node) {
     (void)t;
   } else if (auto* a = node.as_array()) {
     s << *a;
+  } else if (auto* f = node.as_floating_point()) {
+    // the shortest form that reads back the same (0.3, not 0.29999999999999999), still a float
+    std::string text = fmt::format("{}", f->get());
+    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
+    s << text;
   } else {
     node.visit([&](auto&& v) { s << v; });
   }
@@ -84,7 +89,7 @@ std::int64_t StrictTable::integer_in(const std::string& key, std::int64_t lo, st
   } else if (n->is_integer()) {
     v = n->as_integer()->get();
   } else {
-    fail(key, describe(*n), "must be an integer");
+    fail(key, describe(*n), fmt::format("must be an integer in [{}, {}]", lo, hi));
   }
   if (v < lo || v > hi) fail(key, fmt::format("{}", v), fmt::format("must be an integer in [{}, {}]", lo, hi));
   return v;
