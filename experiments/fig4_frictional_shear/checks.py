@@ -20,6 +20,7 @@ import pathlib
 import numpy as np
 
 from bagnold_pipeline.checks import K_RULE, k_factor
+from bagnold_pipeline.records import MissingOutput
 
 Z = 2.0
 
@@ -44,8 +45,9 @@ def asymmetry_rms(ctx, rec):
         import h5py
     except ImportError:
         return None
-    path = ctx.out_dir.parent / ".cache" / rec.result.key / "out.h5"
-    if not path.is_file():
+    try:
+        path = rec.output_path()
+    except MissingOutput:
         return None
     with h5py.File(path, "r") as h:
         ts = h["timeseries"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import json
 import os
+import pathlib
 import sys
 import threading
 import time
@@ -22,6 +23,7 @@ class PointResult:
     cached: bool
     wall_s: float
     error: str = ""
+    out_dir: pathlib.Path | None = None  # the finished point's cache directory (out.h5 etc.)
 
 
 def cost(p: Point) -> float:
@@ -92,7 +94,8 @@ def run_points(points: list[Point], engine: EngineIdentity, cache: Cache, jobs: 
     for key, p in by_key.items():
         summary = cache.lookup(key)
         if summary is not None:
-            results[key] = PointResult(key, True, summary, True, float(summary.get("wall_s", 0.0)))
+            results[key] = PointResult(key, True, summary, True, float(summary.get("wall_s", 0.0)),
+                                       out_dir=cache.path(key))
         else:
             todo.append((key, p))
     todo.sort(key=lambda kp: -cost(kp[1]))
@@ -116,7 +119,7 @@ def run_points(points: list[Point], engine: EngineIdentity, cache: Cache, jobs: 
                                        f"is unreadable: {exc}")
                 cache.commit(tmp, key, {"point": p.id, "experiment": p.experiment, "wall_s": wall,
                                         "engine": engine.token})
-                return PointResult(key, True, summary, False, wall)
+                return PointResult(key, True, summary, False, wall, out_dir=cache.path(key))
             tail = out.stderr.strip()[-2000:]
             return PointResult(key, False, None, False, wall, f"engine exit {out.returncode}: {tail}")
         finally:

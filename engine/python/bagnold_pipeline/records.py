@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import pathlib
 from dataclasses import dataclass
 
 from .executor import PointResult
@@ -10,6 +11,14 @@ from .sweep import Point
 
 class MissingQuantity(KeyError):
     pass
+
+
+class MissingOutput(MissingQuantity):
+    """A point's output file or a dataset in it is not there. The message names the point and
+    the file (a KeyError would print it quoted)."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
 
 
 @dataclass
@@ -40,6 +49,25 @@ class Record:
             return float(s[quantity]), 0.0
         raise MissingQuantity(f"quantity {quantity!r} is not in the summary of {self.id}; steady has "
                               f"{sorted(steady)}")
+
+    def output_path(self, filename: str = "out.h5") -> pathlib.Path:
+        """The one place that knows where a point's engine output lives (its cache directory):
+        checks and plots read the HDF5 file through this, never by building a path themselves.
+        Raises MissingOutput naming the point if it did not run or the file is not there."""
+        if not self.ok:
+            raise MissingOutput(f"point {self.id} did not run: it has no {filename}")
+        d = self.result.out_dir
+        path = d / filename if d is not None else None
+        if path is None or not path.is_file():
+            raise MissingOutput(f"point {self.id}: no output file {path or filename} "
+                                "(the run's cache directory holds none)")
+        return path
+
+    def profile(self, name: str):
+        """The depth profile `name` from this point's out.h5 (layout: profiles.py and
+        experiments/README.md, "Profiles in the run output"); ProfileError if it is not there."""
+        from . import profiles  # profiles imports this module
+        return profiles.read(self.output_path(), name, self.id)
 
     def dof(self, quantity: str) -> float | None:
         """Effective degrees of freedom of the stderr (summary key "dof"), or None if the summary
