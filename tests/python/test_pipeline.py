@@ -74,6 +74,7 @@ EXPERIMENT = '''
 [experiment]
 name = "toy"
 title = "toy sweep"
+theory_inputs = { e = "contact.restitution", nu = "particles.solids_fraction" }
 
 [[reference]]
 id = "lun1984"

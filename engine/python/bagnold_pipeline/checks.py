@@ -22,9 +22,6 @@ from .records import MissingQuantity, Record, finite
 from .stats import K_RULE, combined_dof, k_factor  # noqa: F401 (experiments import them from here)
 from .sweep import matches, same
 
-E_KEY = "contact.restitution"
-NU_KEY = "particles.solids_fraction"
-
 TheoryFn = Callable[[dict, str, float, float], float]  # (spec, quantity, e, nu) -> value
 
 def verdict_of(passed: bool | None, skipped: bool = False) -> str:
@@ -105,9 +102,11 @@ class _Ctx:
         return f"bagnold theory {spec['model']}{g0}{cite}"
 
     def theory_value(self, spec: dict, quantity: str, rec: Record) -> float:
-        e, nu = rec.point.get(E_KEY), rec.point.get(NU_KEY)
+        # the scene keys of the model's (e, nu) are declared by the experiment (config.THEORY_INPUTS)
+        e_key, nu_key = self.exp.theory_inputs["e"], self.exp.theory_inputs["nu"]
+        e, nu = rec.point.get(e_key), rec.point.get(nu_key)
         if not finite(e, nu):
-            raise TheoryError(f"point {rec.id} has no numeric {E_KEY} / {NU_KEY}")
+            raise TheoryError(f"point {rec.id} has no numeric {e_key} / {nu_key}")
         return self.theory(spec, quantity, float(e), float(nu))
 
 

@@ -45,6 +45,11 @@ _PLOT_KEYS = {"name", "title", "x", "y", "xlabel", "ylabel", "logx", "logy", "gr
               "series_by", "theory", "theory_x", "profiles"}
 _PLOT_THEORY_KEYS = {"model", "g0", "nu_max", "style", "label"}
 THEORY_MODELS = ("lun1984", "gd1999", "dilute")
+# The state point of the kinetic-theory models (`bagnold theory MODEL --e E --nu NU`). Which scene
+# keys give e and nu is the experiment's to declare ([experiment].theory_inputs): a chute or a
+# cylinder array may have no single solids fraction, and its restitution may come from a law.
+THEORY_INPUTS = ("e", "nu")
+_EXPERIMENT_KEYS = {"name", "title", "theory_inputs"}
 
 
 @dataclass
@@ -70,6 +75,8 @@ class Experiment:
     checks: list[dict[str, Any]]
     plots: list[dict[str, Any]]
     references: dict[str, dict[str, Any]] = field(default_factory=dict)
+    # {"e": scene key, "nu": scene key}, or None when the experiment draws and scores no theory
+    theory_inputs: dict[str, str] | None = None
 
     @property
     def toml_path(self) -> pathlib.Path:
@@ -116,6 +123,7 @@ def load(directory: pathlib.Path) -> Experiment:
     _unknown(path, "top level", doc, _TOP_KEYS)
 
     meta = doc.get("experiment", {})
+    _unknown(path, "experiment", meta, _EXPERIMENT_KEYS)
     name = meta.get("name", directory.name)
     if name != directory.name:
         raise _fail(path, "experiment.name", f"{name!r} must equal the directory name {directory.name!r}")
@@ -175,8 +183,28 @@ def load(directory: pathlib.Path) -> Experiment:
         if "id" not in r or "citation" not in r:
             raise _fail(path, "reference", f"each [[reference]] needs id and citation, got {r!r}")
         refs[r["id"]] = r
+    inputs = _validate_theory_inputs(path, meta.get("theory_inputs"), checks, plots)
     return Experiment(name=name, directory=directory, title=meta.get("title", name), base=doc["base"],
-                      profiles=profiles, sweeps=sweeps, checks=checks, plots=plots, references=refs)
+                      profiles=profiles, sweeps=sweeps, checks=checks, plots=plots, references=refs,
+                      theory_inputs=inputs)
+
+
+def _validate_theory_inputs(path, inputs, checks, plots) -> dict[str, str] | None:
+    users = [f"check {c['name']!r}" for c in checks if "theory" in c]
+    users += [f"plot {p['name']!r}" for p in plots if p.get("theory")]
+    if inputs is None:
+        if users:
+            raise _fail(path, "experiment.theory_inputs",
+                        f"missing: {users[0]} uses a kinetic theory, which needs the scene keys of its "
+                        'state point, e.g. theory_inputs = { e = "contact.restitution", nu = '
+                        '"particles.solids_fraction" }')
+        return None
+    if (not isinstance(inputs, dict) or set(inputs) != set(THEORY_INPUTS)
+            or not all(isinstance(v, str) and "." in v for v in inputs.values())):
+        raise _fail(path, "experiment.theory_inputs",
+                    f"must be a table with keys {list(THEORY_INPUTS)}, each a dotted scene key "
+                    f"(e.g. \"contact.restitution\"), got {inputs!r}")
+    return dict(inputs)
 
 
 def _validate_theory(path, where, t) -> dict:

@@ -15,7 +15,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .checks import E_KEY, NU_KEY  # noqa: E402
 from .config import Experiment  # noqa: E402
 from .records import MissingQuantity, Record  # noqa: E402
 from .sweep import matches  # noqa: E402
@@ -59,7 +58,11 @@ def generic_plot(cfg: dict, exp: Experiment, records: list[Record], theory_curve
     """Draw one [[plot]] table; returns (files written, warnings)."""
     warnings: list[str] = []
     xk, q = cfg["x"], cfg["y"]
-    series_by = cfg.get("series_by", E_KEY)
+    inputs = exp.theory_inputs or {}
+    e_key, nu_key = inputs.get("e"), inputs.get("nu")
+    # theory curves are drawn per value of the model's e, so by default the data are coloured by
+    # it too; without a theory, by sweep group
+    series_by = cfg.get("series_by", e_key)
     groups = {g.name: g for g in exp.sweeps}
     sel = [r for r in records if r.ok and matches(r.point, cfg["where"], cfg.get("groups"))]
     series: dict[tuple, list[tuple[float, float, float, str]]] = defaultdict(list)
@@ -70,10 +73,11 @@ def generic_plot(cfg: dict, exp: Experiment, records: list[Record], theory_curve
         except MissingQuantity as exc:
             warnings.append(str(exc))
             continue
-        key = (r.point.group, r.point.get(series_by))
+        key = (r.point.group, r.point.get(series_by) if series_by else r.point.group)
         series[key].append((float(r.point.get(xk)), y, s, r.id))
         labels[key] = _label(groups[r.point.group].label, r)
-    svals = sorted({k[1] for k in series if isinstance(k[1], (int, float))})
+    svals = sorted({k[1] for k in series if isinstance(k[1], (int, float))}) if series_by else \
+        [g for g in groups if any(k[0] == g for k in series)]
     palette = plt.get_cmap("tab10").colors
     color = {v: palette[i % len(palette)] for i, v in enumerate(svals)}
 
@@ -91,12 +95,13 @@ def generic_plot(cfg: dict, exp: Experiment, records: list[Record], theory_curve
     theory_rows = []
     labelled_texts: set[str] = set()
     xs_data = [p[0] for pts in series.values() for p in pts]
-    if cfg["theory"] and xk != NU_KEY:
-        warnings.append(f"plot {cfg['name']}: theory curves need x = {NU_KEY!r}, not {xk!r}; not drawn")
+    if cfg["theory"] and xk != nu_key:
+        warnings.append(f"plot {cfg['name']}: theory curves need x = the theory's nu input "
+                        f"{nu_key!r}, not {xk!r}; not drawn")
     elif cfg["theory"] and xs_data:
         lo, hi = cfg.get("theory_x", [min(xs_data), max(xs_data)])
         nus = [float(v) for v in np.round(np.linspace(lo, hi, 51), 6)]
-        evals = sorted({float(r.point.get(E_KEY)) for r in sel if r.point.get(E_KEY) is not None})
+        evals = sorted({float(r.point.get(e_key)) for r in sel if r.point.get(e_key) is not None})
         lines = [t for t in cfg["theory"] if t.get("style", "dashed") == "dashed"]
         bands = [t for t in cfg["theory"] if t.get("style") == "band"]
         labelled: set[int] = set()  # one legend entry per theory; the colour says which e
@@ -108,7 +113,7 @@ def generic_plot(cfg: dict, exp: Experiment, records: list[Record], theory_curve
             labelled_texts.add(text)
             return text
         for e in evals:
-            c = color.get(e, "0.3") if series_by == E_KEY else "0.3"
+            c = color.get(e, "0.3") if series_by == e_key else "0.3"
             curves = {}
             for t in cfg["theory"]:
                 try:
@@ -148,14 +153,14 @@ def generic_plot(cfg: dict, exp: Experiment, records: list[Record], theory_curve
     data = out_dir / f"{cfg['name']}.csv"
     with open(data, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["group", series_by, xk, q, f"{q}_stderr", "point"])
+        w.writerow(["group", series_by or "series", xk, q, f"{q}_stderr", "point"])
         w.writerows(rows_csv)
     files.append(data)
     if theory_rows:
         tf = out_dir / f"{cfg['name']}_theory.csv"
         with open(tf, "w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["model", "g0", E_KEY, NU_KEY, q])
+            w.writerow(["model", "g0", e_key, nu_key, q])
             w.writerows(theory_rows)
         files.append(tf)
     return files, warnings
