@@ -16,6 +16,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from . import profile_check
 from .config import Experiment
 from .engine import TheoryError
 from .records import MissingQuantity, Record, finite
@@ -360,7 +361,8 @@ def agreement(cx: _Ctx, recs: list[Record]) -> list[dict]:
 
 
 KINDS = {"theory_deviation": theory_deviation, "minimum_location": minimum_location,
-         "monotonic": monotonic, "greater_than": greater_than, "agreement": agreement}
+         "monotonic": monotonic, "greater_than": greater_than, "agreement": agreement,
+         "profile": profile_check.profile}
 
 
 def evaluate(exp: Experiment, profile: str, records: list[Record], theory: TheoryFn) -> list[dict]:

@@ -8,7 +8,10 @@ from typing import Any
 
 from .errors import ConfigError
 
-CHECK_KINDS = ("theory_deviation", "minimum_location", "monotonic", "greater_than", "agreement")
+CHECK_KINDS = ("theory_deviation", "minimum_location", "monotonic", "greater_than", "agreement",
+               "profile")
+PLOT_KINDS = ("points", "profile")
+PROFILE_NORMS = ("L1", "L2", "max")
 
 # What a check tests (experiments/README.md, "Categories and verdicts"). Every declared check and
 # every checks.py row names one. The scorecard counts them apart, in this order; calibration lines
@@ -30,6 +33,7 @@ _KIND_KEYS = {
     "monotonic": {"over", "direction", "theory", "aggregate"},
     "greater_than": {"greater", "lesser"},
     "agreement": {"vary", "value", "reference_value"},
+    "profile": {"reference_curve", "at", "range", "norm", "relative"},
 }
 _KIND_REQUIRED = {
     "theory_deviation": {"quantity", "theory", "tolerance"},
@@ -37,12 +41,17 @@ _KIND_REQUIRED = {
     "monotonic": {"quantity", "over", "direction"},
     "greater_than": {"greater", "lesser"},
     "agreement": {"quantity", "vary", "value", "reference_value"},
+    "profile": {"quantity", "reference_curve", "norm", "tolerance"},
 }
 _TOP_KEYS = {"experiment", "base", "profile", "sweep", "check", "plot", "reference"}
 _SWEEP_KEYS = {"name", "label", "params", "zip", "set", "profile", "marker", "line"}
 _SWEEP_PROFILE_KEYS = {"params", "zip", "set", "skip"}
 _PLOT_KEYS = {"name", "title", "x", "y", "xlabel", "ylabel", "logx", "logy", "groups", "where",
-              "series_by", "theory", "theory_x", "profiles"}
+              "series_by", "theory", "theory_x", "profiles", "kind"}
+_PROFILE_PLOT_KEYS = {"name", "kind", "title", "profile", "reference_curve", "range", "xlabel",
+                      "ylabel", "logx", "groups", "where", "profiles"}
+_CURVE_DATA_KEYS = {"data", "coordinate", "value", "stderr", "coordinate_shift", "value_scale", "label"}
+_CURVE_HOOK_KEYS = {"hook", "source", "units", "label"}
 _PLOT_THEORY_KEYS = {"model", "g0", "nu_max", "style", "label"}
 THEORY_MODELS = ("lun1984", "gd1999", "dilute")
 # The state point of the kinetic-theory models (`bagnold theory MODEL --e E --nu NU`). Which scene
@@ -252,10 +261,10 @@ def _validate_check(path, i, c, profiles, groups) -> dict:
             raise _fail(path, f"{where}.groups", f"sweep group {g!r} is not declared; declared: {sorted(groups)}")
     if "theory" in c:
         _validate_theory(path, f"{where}.theory", c["theory"])
-    if kind == "minimum_location":
-        r = c["range"]
-        if not (isinstance(r, list) and len(r) == 2 and r[0] < r[1]):
-            raise _fail(path, f"{where}.range", f"must be [low, high] with low < high, got {r!r}")
+    if kind == "minimum_location" or (kind == "profile" and "range" in c):
+        _validate_range(path, f"{where}.range", c["range"])
+    if kind == "profile":
+        _validate_profile_check(path, where, c)
     if kind == "monotonic":
         if c["direction"] not in ("increasing", "decreasing"):
             raise _fail(path, f"{where}.direction", f"{c['direction']!r}: allowed 'increasing', 'decreasing'")
@@ -263,6 +272,50 @@ def _validate_check(path, i, c, profiles, groups) -> dict:
             raise _fail(path, f"{where}.aggregate", f"{c['aggregate']!r}: allowed 'none', 'mean'")
     c["where"] = _validate_where(path, f"{where}.where", c.get("where", {}))
     return c
+
+
+def _validate_range(path, where, r) -> None:
+    if not (isinstance(r, list) and len(r) == 2 and all(isinstance(b, (int, float)) for b in r)
+            and r[0] < r[1]):
+        raise _fail(path, where, f"must be [low, high] with low < high, got {r!r}")
+
+
+def _validate_curve(path, where, spec) -> dict:
+    """A reference curve: a file in reference_data/ (data, coordinate, value) or a checks.py
+    formula (hook, source); refcurves.py reads it."""
+    if not isinstance(spec, dict) or ("data" in spec) == ("hook" in spec):
+        raise _fail(path, where, "must be a table with either data (a file in reference_data/, with "
+                    f"coordinate and value columns) or hook (a checks.py function, with source), got {spec!r}")
+    if "data" in spec:
+        _unknown(path, where, spec, _CURVE_DATA_KEYS)
+        missing = [k for k in ("coordinate", "value") if not isinstance(spec.get(k), str)]
+    else:
+        _unknown(path, where, spec, _CURVE_HOOK_KEYS)
+        missing = [k for k in ("source",) if not str(spec.get(k, "")).strip()]
+    if missing:
+        raise _fail(path, where, f"key(s) {missing} required (strings)")
+    for k in ("coordinate_shift", "value_scale"):
+        if k in spec and (not isinstance(spec[k], (int, float)) or isinstance(spec[k], bool)):
+            raise _fail(path, f"{where}.{k}", f"must be a number, got {spec[k]!r}")
+    return spec
+
+
+def _validate_profile_check(path, where, c) -> None:
+    _validate_curve(path, f"{where}.reference_curve", c["reference_curve"])
+    if c["norm"] not in PROFILE_NORMS:
+        raise _fail(path, f"{where}.norm", f"{c['norm']!r}: allowed {list(PROFILE_NORMS)}")
+    if not isinstance(c.get("relative", False), bool):
+        raise _fail(path, f"{where}.relative", f"must be true or false, got {c['relative']!r}")
+    at = c.get("at")
+    hook = "hook" in c["reference_curve"]
+    if at is None or at == "measured" or (at == "reference" and not hook):
+        return
+    if at == "reference":
+        raise _fail(path, f"{where}.at", "a formula (hook) has no coordinates of its own: use "
+                    "'measured' or a list of coordinates")
+    if not (isinstance(at, list) and at and all(isinstance(v, (int, float)) for v in at)):
+        raise _fail(path, f"{where}.at", f"'reference', 'measured' or a non-empty list of "
+                    f"coordinates, got {at!r}")
 
 
 def check_category(path, where, category) -> str:
@@ -305,6 +358,10 @@ def _validate_selector(path, where, sel):
 
 def _validate_plot(path, i, p, groups) -> dict:
     where = f"plot[{i}]"
+    if p.get("kind", "points") not in PLOT_KINDS:
+        raise _fail(path, f"{where}.kind", f"{p['kind']!r}: allowed {list(PLOT_KINDS)}")
+    if p.get("kind") == "profile":
+        return _validate_profile_plot(path, where, p, groups)
     _unknown(path, where, p, _PLOT_KEYS)
     for k in ("name", "x", "y"):
         if k not in p:
@@ -316,6 +373,22 @@ def _validate_plot(path, i, p, groups) -> dict:
     for t in p["theory"]:
         if t.get("style", "dashed") not in ("dashed", "band"):
             raise _fail(path, f"{where}.theory", f"style {t['style']!r}: allowed 'dashed', 'band'")
+    p["where"] = _validate_where(path, f"{where}.where", p.get("where", {}))
+    return p
+
+
+def _validate_profile_plot(path, where, p, groups) -> dict:
+    _unknown(path, where, p, _PROFILE_PLOT_KEYS)
+    for k in ("name", "profile"):
+        if not isinstance(p.get(k), str):
+            raise _fail(path, where, f"key {k!r} is required (a string)")
+    for g in p.get("groups", []):
+        if g not in groups:
+            raise _fail(path, f"{where}.groups", f"sweep group {g!r} is not declared")
+    if "reference_curve" in p:
+        _validate_curve(path, f"{where}.reference_curve", p["reference_curve"])
+    if "range" in p:
+        _validate_range(path, f"{where}.range", p["range"])
     p["where"] = _validate_where(path, f"{where}.where", p.get("where", {}))
     return p
 

@@ -39,7 +39,8 @@ def save_figure(fig, out_dir: pathlib.Path, stem: str) -> list[pathlib.Path]:
     return files
 
 
-def _label(template: str, rec: Record) -> str:
+def point_label(template: str, rec: Record) -> str:
+    """A sweep group's legend label with {key} replaced by the point's scene values."""
     out = template
     for k, v in rec.point.flat.items():
         out = out.replace("{" + k + "}", f"{v:g}" if isinstance(v, float) else str(v))
@@ -56,6 +57,9 @@ def theory_label(spec: dict) -> str:
 def generic_plot(cfg: dict, exp: Experiment, records: list[Record], theory_curve: TheoryCurveFn,
                  out_dir: pathlib.Path) -> tuple[list[pathlib.Path], list[str]]:
     """Draw one [[plot]] table; returns (files written, warnings)."""
+    if cfg.get("kind") == "profile":
+        from . import profile_plot  # here: profile_plot imports this module
+        return profile_plot.plot(cfg, exp, records, out_dir)
     warnings: list[str] = []
     xk, q = cfg["x"], cfg["y"]
     inputs = exp.theory_inputs or {}
@@ -75,7 +79,7 @@ def generic_plot(cfg: dict, exp: Experiment, records: list[Record], theory_curve
             continue
         key = (r.point.group, r.point.get(series_by) if series_by else r.point.group)
         series[key].append((float(r.point.get(xk)), y, s, r.id))
-        labels[key] = _label(groups[r.point.group].label, r)
+        labels[key] = point_label(groups[r.point.group].label, r)
     svals = sorted({k[1] for k in series if isinstance(k[1], (int, float))}) if series_by else \
         [g for g in groups if any(k[0] == g for k in series)]
     palette = plt.get_cmap("tab10").colors

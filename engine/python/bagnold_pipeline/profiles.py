@@ -98,7 +98,7 @@ def read(path: pathlib.Path, name: str, point: str) -> Profile:
     return Profile(name=name, coordinate=coord, x=x, value=value, stderr=stderr, dof=dof,
                    units=_text(attrs["units"]), coordinate_units=_text(attrs["coordinate_units"]),
                    kernel_width=float(attrs["kernel_width"]), window=window,
-                   source=f"{path}:{where}")
+                   source=f"{path.name}:{where}")
 
 
 def write(path: pathlib.Path, name: str, x, value, *, stderr=None, dof=None, coordinate: str = "y",
