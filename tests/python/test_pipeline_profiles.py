@@ -447,3 +447,24 @@ def test_repository_experiments_declare_the_theory_inputs_they_use():
         assert exp.theory_inputs is not None or not uses, exp.name
     fig2 = config.load(ROOT / "experiments" / "fig2_shear_sweep")
     assert fig2.theory_inputs == {"e": "contact.restitution", "nu": "particles.solids_fraction"}
+
+
+# --- the repository's chute reference, both formats ----------------------------------------------
+
+def test_weinhart_chute_reference_reads_from_its_csv_and_its_mercury_stat_file_alike():
+    """The extracted _profile.csv and the raw .stat file of reference_data/weinhart_2012_chute give
+    the same nu(z) to the csv's rounding (4 decimals; metadata.toml), through the metadata's columns."""
+    from bagnold_pipeline import refcurves
+    exp = config.load(ROOT / "experiments" / "fig2_shear_sweep")  # any experiment: the folder is shared
+    case = "weinhart_2012_chute/H10A26L2M0.5B0.5W0.2Stress1"
+    a = refcurves.load({"data": f"{case}_profile.csv", "coordinate": "z", "value": "nu"}, exp)
+    b = refcurves.load({"data": f"{case}.stat", "coordinate": "z", "value": "Nu"}, exp)
+    assert len(a.x) == 100 and len(b.x) == 500
+    y = a.x[(a.x > 0.0) & (a.x < 10.0)]
+    assert np.max(np.abs(a.at(None, y)[0] - b.at(None, y)[0])) < 5e-4
+    assert "kuwt/MercuryDPM_fork@fb0ebf1d" in a.source and a.units == "1"
+    shifted = refcurves.load({"data": f"{case}_profile.csv", "coordinate": "z", "value": "nu",
+                              "coordinate_shift": 1.0, "value_scale": 2.0}, exp)
+    assert shifted.x[0] == pytest.approx(a.x[0] + 1.0) and shifted.value[5] == pytest.approx(2 * a.value[5])
+    with pytest.raises(refcurves.CurveError, match=r"has no column\(s\) \['nu_missing'\]"):
+        refcurves.load({"data": f"{case}_profile.csv", "coordinate": "z", "value": "nu_missing"}, exp)

@@ -121,8 +121,10 @@ def _score(cx, r, prof, curve: ReferenceCurve, rule: str) -> dict:
             raise CurveError(f"relative norm: the reference is 0 at {prof.coordinate} = "
                              f"{y[ref == 0][:3].tolist()}; restrict the range or use an absolute norm")
         d, sm, sr = d / np.abs(ref), sm / np.abs(ref), sr / np.abs(ref)
-    if not (np.all(np.isfinite(d)) and np.all(np.isfinite(sm)) and np.all(np.isfinite(sr))):
-        raise CurveError(f"non-finite measured or reference values in {prof.source}")
+    bad = ~(np.isfinite(d) & np.isfinite(sm) & np.isfinite(sr))
+    if np.any(bad):  # e.g. an empty bin above the free surface: restrict the range
+        raise CurveError(f"{prof.source}: non-finite measured or reference value or stderr at "
+                         f"{prof.coordinate} = {y[bad][:3].tolist()}")
     w = trapezoid_weights(y)
     value, g = norm_and_gradient(d, w, c["norm"])
     parts = [(abs(gi) * si, di) for gi, si, di in zip(g, sm, dm)] + [(abs(gi) * si, None) for gi, si in zip(g, sr)]
