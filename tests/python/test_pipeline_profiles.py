@@ -256,8 +256,8 @@ def test_profile_check_passes_and_fails_with_the_stated_rule(env):
         assert "reference_data/toyref/ref.csv column nu" in r["reference_source"]
         assert "source: written by the test" in r["reference_source"]
         assert "out.h5:/profiles/nu" in r["reference_source"]
-        assert "passes when norm <= 0.01 + k*stderr" in r["tolerance_origin"]
-        assert "first order from the per-bin stderrs" in r["tolerance_origin"]
+        assert "passes when N <= 0.01 + k*stderr" in r["tolerance_origin"]
+        assert "N = L2 = sqrt(sum w_i d_i^2)" in r["tolerance_origin"] and "g_i = w_i |d_i| / N" in r["tolerance_origin"]
         assert "19 y in [0.5, 9.5]" in r["note"]
     assert rows[2]["passed"] is False and rows[0]["passed"] is True
 

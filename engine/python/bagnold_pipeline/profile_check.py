@@ -70,13 +70,22 @@ def comparison_coords(c: dict, prof, curve: ReferenceCurve) -> np.ndarray:
     return np.sort(coords[(coords >= lo) & (coords <= hi)])
 
 
+_NORM_TEXT = {
+    "L1": ("sum w_i |d_i|", "w_i"),
+    "L2": ("sqrt(sum w_i d_i^2)", "w_i |d_i| / N"),
+    "max": ("max |d_i|", "1 at the largest |d_i|, else 0"),
+}
+
+
 def rule_text(c: dict, tol: float, z: float) -> str:
     lo, hi = c.get("range", ["-inf", "inf"])
     at = c.get("at", "the reference's coordinates (the measured bins for a formula)")
-    return (f"{c['norm']} norm of {'|measured - reference| / |reference|' if c.get('relative') else '|measured - reference|'}"
-            f" (trapezoid-weighted average over the comparison coordinates; max: largest) at "
-            f"{at} within [{lo}, {hi}]: passes when norm <= {tol:g} + k*stderr, stderr propagated to "
-            f"first order from the per-bin stderrs (bins independent), z = {z:g}; {K_RULE}")
+    norm, grad = _NORM_TEXT[c["norm"]]
+    d = "(measured - reference)/|reference|" if c.get("relative") else "measured - reference"
+    return (f"N = {c['norm']} = {norm}, d_i = {d} at {at} within [{lo}, {hi}], w_i trapezoid weights "
+            f"summing to 1; passes when N <= {tol:g} + k*stderr; stderr = sqrt(sum (g_i s_i)^2), "
+            f"g_i = {grad}, s_i the per-bin measured stderr (interpolated linearly) and the "
+            f"reference's in quadrature, bins independent (first order); z = {z:g}; {K_RULE}")
 
 
 def profile(cx, recs) -> list[dict]:
