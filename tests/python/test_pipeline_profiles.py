@@ -10,6 +10,7 @@ import csv
 import importlib.util
 import json
 import math
+import re
 import pathlib
 import sys
 import types
@@ -42,6 +43,9 @@ out, summ = args[args.index("--out") + 1], args[args.index("--summary") + 1]
 c = scene["chute"]
 y = np.arange(0.25, 10.0, 0.25)
 nu = 0.55 - 0.01 * y + c["offset"] + c["slope"] * y + c["bump"] * (y > 8.0)
+if c.get("copy_csv"):  # measured = a reference csv's (z, nu) columns, z -> y shifted by copy_shift
+    t = np.loadtxt(c["copy_csv"], delimiter=",", comments="#", skiprows=3)
+    y, nu = t[:, 0] + c.get("copy_shift", 0.0), t[:, 1] + c["offset"]
 import h5py
 h5py.File(out, "w").close()
 if not c.get("no_profile", False):
@@ -95,6 +99,20 @@ quantity = "solids fraction"
 unit = "1"
 '''
 
+REF_ERR_META = '''
+[[files]]
+file = "ref_err.csv"
+format = "csv"
+source = "written by the test, with a stderr column"
+[[files.columns]]
+name = "z"
+[[files.columns]]
+name = "nu"
+unit = "1"
+[[files.columns]]
+name = "nu_err"
+'''
+
 CURVE = '{ data = "toyref/ref.csv", coordinate = "z", value = "nu" }'
 
 
@@ -123,7 +141,8 @@ def env(tmp_path, monkeypatch, capsys):
     ref.mkdir(parents=True)
     z = np.arange(0.0, 10.01, 0.5)
     (ref / "ref.csv").write_text("# toy\nz,nu\n" + "".join(f"{a:g},{0.55 - 0.01 * a!r}\n" for a in z))
-    (ref / "metadata.toml").write_text(REF_META)
+    (ref / "metadata.toml").write_text(REF_META + REF_ERR_META)
+    (ref / "ref_err.csv").write_text("z,nu,nu_err\n" + "".join(f"{a:g},{0.55 - 0.01 * a!r},0.002\n" for a in z))
     return types.SimpleNamespace(tmp=tmp_path, exps=tmp_path / "experiments", reports=tmp_path / "reports",
                                  capsys=capsys, z=z)
 
@@ -468,3 +487,41 @@ def test_weinhart_chute_reference_reads_from_its_csv_and_its_mercury_stat_file_a
     assert shifted.x[0] == pytest.approx(a.x[0] + 1.0) and shifted.value[5] == pytest.approx(2 * a.value[5])
     with pytest.raises(refcurves.CurveError, match=r"has no column\(s\) \['nu_missing'\]"):
         refcurves.load({"data": f"{case}_profile.csv", "coordinate": "z", "value": "nu_missing"}, exp)
+
+
+def test_a_reference_stderr_column_adds_to_the_measured_stderr(env):
+    curve = '{ data = "toyref/ref_err.csv", coordinate = "z", value = "nu", stderr = "nu_err" }'
+    rows, _ = run(env, check(norm="max", tol=0.01, curve=curve, extra=RANGE), offsets=[0.0])
+    assert rows[0]["stderr"] == pytest.approx(math.hypot(0.001, 0.002), rel=1e-9)
+    assert rows[0]["dof"] is None and rows[0]["verdict"] == "pass"
+
+
+def test_a_chute_profile_is_scored_against_the_weinhart_reference_with_z_mapped_to_y(env):
+    """The gravity-flow use: the reference's z (MercuryDPM, normal to the base) is Bagnold's y; a
+    measured profile equal to the reference but 0.5 d higher is found 0.5 d off unless the curve
+    says coordinate_shift = 0.5, and the bulk range leaves the base and the free surface out."""
+    case = "weinhart_2012_chute/H10A26L2M0.5B0.5W0.2Stress1_profile.csv"
+    env.tmp.joinpath("reference_data", "weinhart_2012_chute").symlink_to(ROOT / "reference_data" / "weinhart_2012_chute")
+    curve = f'{{ data = "{case}", coordinate = "z", value = "nu" }}'
+    shifted = f'{{ data = "{case}", coordinate = "z", value = "nu", coordinate_shift = 0.5 }}'
+    write(env, check("unshifted", tol=0.005, curve=curve, extra="range = [2.0, 8.0]")
+          + check("shifted", tol=0.005, curve=shifted, extra="range = [2.0, 8.0]"))
+    edit(env, "no_profile = false", f"no_profile = false\ncopy_csv = \"{ROOT / 'reference_data' / case}\"\ncopy_shift = 0.5")
+    rows, _ = reproduce(env)
+    unshifted, shifted_row = rows
+    assert shifted_row["verdict"] == "pass" and shifted_row["value"] == pytest.approx(0.0, abs=1e-12)
+    assert unshifted["value"] > 0.005 and unshifted["verdict"] == "fail"
+    assert "Weinhart" in shifted_row["reference_source"] and "against z + 0.5" in shifted_row["reference_source"]
+
+
+@pytest.mark.parametrize("curve, msg", [
+    ('{ data = "toyref/nope.csv", coordinate = "z", value = "nu" }', "reference file .*nope.csv not found"),
+    ('{ data = "toyref/extra.csv", coordinate = "z", value = "nu" }', r"no \[\[files\]\] entry with a source for 'extra.csv'"),
+    ('{ data = "toyref/ref.csv", coordinate = "z", value = "T" }', r"has no column\(s\) \['T'\]"),
+    ('{ hook = "nowhere", source = "s" }', "hook 'nowhere': no such function"),
+])
+def test_a_reference_curve_that_cannot_be_read_fails_the_check_saying_why(env, curve, msg):
+    (env.tmp / "reference_data" / "toyref" / "extra.csv").write_text("z,nu\n0,1\n1,1\n")
+    rows, code = run(env, check(curve=curve, extra='at = "measured"'), offsets=[0.0])
+    assert code == 1 and len(rows) == 1 and rows[0]["verdict"] == "fail"
+    assert re.search(msg, rows[0]["note"]), rows[0]["note"]
