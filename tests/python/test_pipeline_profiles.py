@@ -47,8 +47,9 @@ if c.get("copy_csv"):  # measured = a reference csv's (z, nu) columns, z -> y sh
     t = np.loadtxt(c["copy_csv"], delimiter=",", comments="#", skiprows=3)
     y, nu = t[:, 0] + c.get("copy_shift", 0.0), t[:, 1] + c["offset"]
 import h5py
-h5py.File(out, "w").close()
-if not c.get("no_profile", False):
+if not c.get("no_h5", False):
+    h5py.File(out, "w").close()
+if not c.get("no_profile", False) and not c.get("no_h5", False):
     profiles.write(out, "nu", y, nu, stderr=np.full(len(y), c["err"]), dof=c.get("dof"),
                    units="1", kernel_width=c.get("kernel_width", 0.0), window=[10.0, 20.0])
 json.dump({"steady": {"S": {"mean": 1.0, "stderr": 0.01}}, "wall_s": 0.0}, open(summ, "w"))
@@ -525,3 +526,13 @@ def test_a_reference_curve_that_cannot_be_read_fails_the_check_saying_why(env, c
     rows, code = run(env, check(curve=curve, extra='at = "measured"'), offsets=[0.0])
     assert code == 1 and len(rows) == 1 and rows[0]["verdict"] == "fail"
     assert re.search(msg, rows[0]["note"]), rows[0]["note"]
+
+
+def test_a_point_without_an_output_file_or_with_a_failing_formula_fails_its_row(env):
+    write(env, check(extra=RANGE))
+    edit(env, "no_profile = false", "no_profile = false\nno_h5 = true")
+    rows, _ = reproduce(env)
+    assert rows[0]["verdict"] == "fail" and "point flows[offset=0]: no output file" in rows[0]["note"]
+    hooks = "def broken(point, y):\n    raise ZeroDivisionError('oops')\n"
+    rows, code = run(env, check(curve='{ hook = "broken", source = "s" }'), hooks=hooks)
+    assert rows[0]["verdict"] == "fail" and "the formula raised ZeroDivisionError: oops" in rows[0]["note"]

@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from .profiles import ProfileError
+from .records import MissingOutput
 from .refcurves import CurveError, ReferenceCurve, load
 from .stats import K_RULE, combined_dof
 
@@ -103,7 +103,7 @@ def profile(cx, recs) -> list[dict]:
         try:
             prof = r.profile(c["quantity"])
             rows.append(_score(cx, r, prof, curve, rule))
-        except (ProfileError, CurveError) as exc:
+        except (MissingOutput, CurveError) as exc:  # no out.h5, no profile, no reference there
             rows.append(cx.failed(r.id, str(exc)))
     if not rows:
         rows.append(cx.failed("", "no points selected"))

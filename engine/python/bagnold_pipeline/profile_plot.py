@@ -18,8 +18,7 @@ import numpy as np  # noqa: E402
 
 from .config import Experiment  # noqa: E402
 from .plotting import point_label, save_figure  # noqa: E402
-from .profiles import ProfileError  # noqa: E402
-from .records import Record  # noqa: E402
+from .records import MissingOutput, Record  # noqa: E402
 from .refcurves import CurveError, load  # noqa: E402
 from .sweep import matches  # noqa: E402
 
@@ -42,7 +41,7 @@ def plot(cfg: dict, exp: Experiment, records: list[Record],
     for i, r in enumerate(r for r in records if r.ok and matches(r.point, cfg["where"], cfg.get("groups"))):
         try:
             prof = r.profile(q)
-        except ProfileError as exc:
+        except MissingOutput as exc:  # also ProfileError
             warnings.append(f"plot {name}: {exc}")
             continue
         units = units or (prof.units, prof.coordinate, prof.coordinate_units)

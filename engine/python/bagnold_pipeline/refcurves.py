@@ -42,7 +42,10 @@ class ReferenceCurve:
         extrapolated (a coordinate outside the table is a CurveError)."""
         coords = np.asarray(coords, dtype=float)
         if self.fn is not None:
-            out = self.fn(point, coords)
+            try:
+                out = self.fn(point, coords)
+            except Exception as exc:  # an experiment's formula must fail its row, not the run
+                raise CurveError(f"{self.label}: the formula raised {type(exc).__name__}: {exc}") from None
             vals, err = out if isinstance(out, tuple) else (out, None)
             vals = np.broadcast_to(np.asarray(vals, dtype=float), coords.shape).copy()
             return vals, None if err is None else np.broadcast_to(np.asarray(err, float), coords.shape).copy()
