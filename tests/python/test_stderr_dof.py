@@ -42,7 +42,8 @@ def _record(mean, stderr, dof):
 
 
 def _theory_rows(rec):
-    exp = SimpleNamespace(name="toy", references={})
+    exp = SimpleNamespace(name="toy", references={},
+                          theory_inputs={"e": "contact.restitution", "nu": "particles.solids_fraction"})
     check = {"name": "S vs theory", "kind": "theory_deviation", "quantity": "S", "z": 2.0,
              "tolerance": 0.0, "tolerance_origin": "test", "theory": {"model": "lun1984"},
              "category": "theory"}
