@@ -15,44 +15,15 @@ from collections import defaultdict
 from typing import Any, Callable
 
 import numpy as np
-from scipy import stats
 
+from . import profile_check
 from .config import Experiment
 from .engine import TheoryError
 from .records import MissingQuantity, Record, finite
+from .stats import K_RULE, combined_dof, k_factor  # noqa: F401 (experiments import them from here)
 from .sweep import matches, same
 
-E_KEY = "contact.restitution"
-NU_KEY = "particles.solids_fraction"
-
 TheoryFn = Callable[[dict, str, float, float], float]  # (spec, quantity, e, nu) -> value
-
-K_RULE = ("k = z for an exact stderr, else the Student-t quantile at the two-sided probability of "
-          "+-z sigma with the stderr's dof (Welch-Satterthwaite when combined)")
-
-
-def combined_dof(*errors: tuple[float, float | None]) -> float | None:
-    """Welch-Satterthwaite dof (sum s_i^2)^2 / sum(s_i^4 / dof_i) of the variance sum s_i^2 of
-    (stderr, dof) pairs; dof None means exact (infinite dof). None when every part is exact (or
-    the sum is 0): the combined stderr is then exact too. Experiment checks that combine stderrs
-    themselves (a fit, an extrapolation) use it to carry one (stderr, dof) pair into k_factor."""
-    var = sum(s * s for s, _ in errors)
-    denom = sum(s ** 4 / d for s, d in errors if d is not None and d > 0)
-    if var <= 0 or denom <= 0:
-        return None
-    return var * var / denom
-
-
-def k_factor(z: float, *errors: tuple[float, float | None]) -> float:
-    """Multiplier of the (combined) stderr for a verdict at the confidence of +-z sigma.
-
-    `errors` are (stderr, dof) pairs; dof None means exact (infinite dof). The combined variance
-    sum s_i^2 has the Welch-Satterthwaite dof of `combined_dof`."""
-    nu = combined_dof(*errors)
-    if nu is None:
-        return z
-    return float(stats.t.ppf(stats.norm.cdf(z), nu))
-
 
 def verdict_of(passed: bool | None, skipped: bool = False) -> str:
     """The verdict a row gets from `passed` unless it states its own: pass, fail, report
@@ -132,9 +103,11 @@ class _Ctx:
         return f"bagnold theory {spec['model']}{g0}{cite}"
 
     def theory_value(self, spec: dict, quantity: str, rec: Record) -> float:
-        e, nu = rec.point.get(E_KEY), rec.point.get(NU_KEY)
+        # the scene keys of the model's (e, nu) are declared by the experiment (config.THEORY_INPUTS)
+        e_key, nu_key = self.exp.theory_inputs["e"], self.exp.theory_inputs["nu"]
+        e, nu = rec.point.get(e_key), rec.point.get(nu_key)
         if not finite(e, nu):
-            raise TheoryError(f"point {rec.id} has no numeric {E_KEY} / {NU_KEY}")
+            raise TheoryError(f"point {rec.id} has no numeric {e_key} / {nu_key}")
         return self.theory(spec, quantity, float(e), float(nu))
 
 
@@ -388,7 +361,8 @@ def agreement(cx: _Ctx, recs: list[Record]) -> list[dict]:
 
 
 KINDS = {"theory_deviation": theory_deviation, "minimum_location": minimum_location,
-         "monotonic": monotonic, "greater_than": greater_than, "agreement": agreement}
+         "monotonic": monotonic, "greater_than": greater_than, "agreement": agreement,
+         "profile": profile_check.profile}
 
 
 def evaluate(exp: Experiment, profile: str, records: list[Record], theory: TheoryFn) -> list[dict]:
