@@ -1,7 +1,8 @@
 #pragma once
-// The one contact loop: applies a normal law and a tangential law to every touching pair in the
-// neighbour list and to every particle-wall contact. Templated on the laws, so each scene gets
-// one instantiation with the unused features compiled out:
+// The particle pair loop: applies a normal law and a tangential law to every touching pair in the
+// neighbour list. (Wall contacts are a pass of their own, wall_forces.hpp, run per thread on its
+// own slots through `slot_pass`.) Templated on the laws, so each scene gets one instantiation with
+// the unused features compiled out:
 //   - Tangential::kHasTorque == false (smooth spheres): no angular velocity is read, no torque is
 //     written, no tangential history is stored;
 //   - empty History types take no memory and no copying;
@@ -16,29 +17,18 @@
 // contact that opens forgets its past (a re-contact starts fresh).
 
 #include <algorithm>
-
 #include <type_traits>
 #include <vector>
 
 #include "bagnold/box.hpp"
 #include "bagnold/contact/kinematics.hpp"
+#include "bagnold/contact_history.hpp"
 #include "bagnold/contact_tally.hpp"
 #include "bagnold/neighbour_list.hpp"
 #include "bagnold/parallel.hpp"
 #include "bagnold/particles.hpp"
-#include "bagnold/wall.hpp"
 
 namespace bagnold {
-
-/// Doubles a law's History holds (0 for an empty History; otherwise History::kDoubles).
-template <class H>
-constexpr std::size_t doubles_of() {
-  if constexpr (std::is_empty_v<H>) {
-    return 0;
-  } else {
-    return H::kDoubles;
-  }
-}
 
 /// The default velocities of ContactForces::compute: the ones stored in the particles.
 /// (Simulation passes its own, which predicts the end-of-step velocity from stored half-step
@@ -48,6 +38,9 @@ struct StoredVelocity {
   BAGNOLD_FORCE_INLINE Vec<D> v(const Particles<D>& p, std::size_t i) const { return p.v[i]; }
   BAGNOLD_FORCE_INLINE AngVec<D> w(const Particles<D>& p, std::size_t i) const { return p.w[i]; }
 };
+
+/// The default `slot_pass` of ContactForces::compute: none (compiled out).
+struct NoSlotPass {};
 
 /// Where a thread's pair forces and torques go. DirectSink: into the particles' arrays (one
 /// thread). RoutedSink: slots [lo, lo + width) (the thread's own) into the particles' arrays, all
@@ -102,28 +95,7 @@ class ContactForces {
   static constexpr bool kNormalHistory = !std::is_empty_v<NormalHistory>;
   static constexpr bool kTangentialHistory = !std::is_empty_v<TangentialHistory>;
 
-  struct PairHistory {
-    [[no_unique_address]] NormalHistory normal{};
-    [[no_unique_address]] TangentialHistory tangential{};
-
-    // Flat form for checkpoints: the normal law's doubles, then the tangential law's.
-    static constexpr std::size_t kDoubles = doubles_of<NormalHistory>() + doubles_of<TangentialHistory>();
-    void save(double* out) const {
-      if constexpr (doubles_of<NormalHistory>() > 0) normal.save(out);
-      if constexpr (doubles_of<TangentialHistory>() > 0) tangential.save(out + doubles_of<NormalHistory>());
-    }
-    void load(const double* in) {
-      if constexpr (doubles_of<NormalHistory>() > 0) normal.load(in);
-      if constexpr (doubles_of<TangentialHistory>() > 0) tangential.load(in + doubles_of<NormalHistory>());
-    }
-    /// A pair that is not touching has exactly the value-initialised history.
-    bool is_default() const {
-      bool d = true;
-      if constexpr (doubles_of<NormalHistory>() > 0) d = d && normal == NormalHistory{};
-      if constexpr (doubles_of<TangentialHistory>() > 0) d = d && tangential == TangentialHistory{};
-      return d;
-    }
-  };
+  using PairHistory = ContactHistory<Normal, Tangential>;
   static constexpr bool kHistory = kNormalHistory || kTangentialHistory;
 
   ContactForces(Normal normal, Tangential tangential) : normal_(normal), tangential_(tangential) {}
@@ -157,32 +129,28 @@ class ContactForces {
     }
   }
 
-  /// Per-particle, per-wall history (resized when the wall count or N changes).
-  void set_walls(const std::vector<PlaneWall<D>>& walls, std::size_t n_particles) {
-    walls_ = walls;
-    if constexpr (kHistory) wall_history_.assign(walls_.size() * n_particles, PairHistory{});
-  }
-  const std::vector<PlaneWall<D>>& walls() const { return walls_; }
-
   std::vector<PairHistory>& history() { return history_; }
   const std::vector<PairHistory>& history() const { return history_; }
-  std::vector<PairHistory>& wall_history() { return wall_history_; }
-  const std::vector<PairHistory>& wall_history() const { return wall_history_; }
 
   /// Zero the force (and torque) accumulators and add all contact forces (Zeroed: the caller
   /// has zeroed p.f and p.tau already, in a pass of its own over the particles).
   /// `threads` is explicit (not a global default) so results depend only on arguments.
   /// `vel` gives the velocities the laws see (StoredVelocity: p.v and p.w as they are).
-  template <bool Measure, bool Zeroed = false, class Velocity = StoredVelocity<D>>
+  /// `slot_pass(lo, hi, t, tally)`: forces that act on one particle each (walls), run by thread t
+  /// on the slots [lo, hi) it owns, after the pair forces on them are complete (one thread: on all
+  /// slots, after the pairs).
+  template <bool Measure, bool Zeroed = false, class Velocity = StoredVelocity<D>, class SlotPass = NoSlotPass>
   void compute(Particles<D>& p, const Box<D>& box, const NeighbourList<D>& nl, double dt,
-               ContactTally<D>* tally = nullptr, int threads = 1, const Velocity& vel = {}) {
+               ContactTally<D>* tally = nullptr, int threads = 1, const Velocity& vel = {},
+               const SlotPass& slot_pass = {}) {
+    constexpr bool kSlotPass = !std::is_same_v<SlotPass, NoSlotPass>;
     const std::size_t n = p.size();
     AngVec<D>* tau = kTorque ? p.tau.data() : nullptr;
     if (threads <= 1) {  // inline, outside the thread team (parallel.hpp says why)
       if (!Zeroed) clear(p.f.data(), tau, 0, n);
       DirectSink<D> sink{p.f.data(), tau};
       pairs_in<Measure>(p, box, nl, dt, 0, nl.n_active(), sink, tally, vel);
-      wall_rows<Measure>(p, dt, 0, n, tally, vel);
+      if constexpr (kSlotPass) slot_pass(std::size_t{0}, n, 0, tally);
       return;
     }
     ensure_buffers(n, threads, nl.n_active());
@@ -232,8 +200,7 @@ class ContactForces {
           }
         }
       }
-      // each particle's wall contacts touch only that particle: no buffers needed
-      wall_rows<Measure>(p, dt, lo, hi, my_tally, vel);
+      if constexpr (kSlotPass) slot_pass(lo, hi, t, my_tally);
     };
     team.run(job);
     if constexpr (Measure) {
@@ -321,20 +288,6 @@ class ContactForces {
     sink_out = sink;
   }
 
-  template <bool Measure, class Velocity>
-  void wall_rows(Particles<D>& p, double dt, std::size_t lo, std::size_t hi, ContactTally<D>* tally,
-                 const Velocity& vel) {
-    if (walls_.empty()) return;
-    const std::size_t n = p.size();
-    for (std::size_t i = lo; i < hi; ++i) {
-      if (p.fixed[i]) continue;
-      for (std::size_t w = 0; w < walls_.size(); ++w) {
-        PairHistory* h = kHistory ? &wall_history_[w * n + i] : nullptr;
-        wall<Measure>(p, vel, i, walls_[w], dt, h, tally);
-      }
-    }
-  }
-
   template <bool Measure, class Velocity, class Sink>
   BAGNOLD_FORCE_INLINE static void pair(const Normal& normal_law, const Tangential& tangential_law,
                                         const Velocity& vel, const Particles<D>& p, const PairImage<D>& img,
@@ -386,41 +339,6 @@ class ContactForces {
     }
   }
 
-  template <bool Measure, class Velocity>
-  void wall(Particles<D>& p, const Velocity& vel, std::size_t i, const PlaneWall<D>& w, double dt, PairHistory* h,
-            ContactTally<D>* tally) const {
-    const double gap = (p.x[i] - w.point).dot(w.normal);
-    if (gap >= p.radius[i]) {
-      if constexpr (kHistory) *h = PairHistory{};
-      return;
-    }
-    ContactKinematics<D> c;
-    c.n = w.normal;
-    c.overlap = p.radius[i] - gap;
-    const Vec<D> vrel = vel.v(p, i) - w.velocity;
-    c.overlap_rate = -vrel.dot(c.n);
-    c.m_eff = p.mass[i];
-    c.r_eff = p.radius[i];
-    c.dt = dt;
-    NormalHistory dummy_n{};
-    TangentialHistory dummy_t{};
-    const double fn = normal_.force(c, kHistory ? h->normal : dummy_n);
-    Vec<D> force = fn * c.n;
-    if constexpr (kTorque) {
-      const Vec<D> arm = -p.radius[i] * c.n;
-      const Vec<D> vc = vrel + cross<D>(vel.w(p, i), arm);
-      c.vt = vc - vc.dot(c.n) * c.n;
-      const Vec<D> ft = tangential_.force(c, fn, kHistory ? h->tangential : dummy_t);
-      force += ft;
-      p.tau[i] += cross<D>(arm, ft);
-    }
-    p.f[i] += force;
-    if constexpr (Measure) {
-      ++tally->wall_contacts;
-      tally->record_overlap(c.overlap, c.overlap / (2 * p.radius[i]), i, i);
-    }
-  }
-
   // the per-thread buffers (zero on allocation and after every compute) and lists of the slots
   // each thread wrote to its buffer (at most two per pair of its block; sized for all pairs, as
   // the runtime may give fewer threads than asked)
@@ -440,8 +358,6 @@ class ContactForces {
   Normal normal_;
   Tangential tangential_;
   std::vector<PairHistory> history_;
-  std::vector<PairHistory> wall_history_;
-  std::vector<PlaneWall<D>> walls_;
   std::vector<std::vector<Vec<D>>> force_buf_;  ///< per thread: forces on slots it does not own
   std::vector<std::vector<AngVec<D>>> torque_buf_;
   std::vector<std::vector<std::uint32_t>> touched_;  ///< per thread: the slots of its buffer written

@@ -1,16 +1,35 @@
 #pragma once
-// What the force loop records when a measurement asked for it (and only then).
+// What the force passes record when a measurement asked for it (and only then).
 //
-// contact_stress_sum = sum over contacts of r_ij (x) F_ij, with r_ij = x_i - x_j (nearest image)
-// and F_ij the force on i from j: divided by the volume it is the contact part of the momentum
-// flux, positive in compression (Walton's eq. for p_ij). Rows are r, columns are F, so with
-// friction the tensor is not symmetric and both off-diagonal parts are kept.
-// Wall contacts are counted but add nothing to the stress sum (the wall is outside the volume).
+// contact_stress_sum = sum over contacts of r (x) F, F the force on particle i: for a pair
+// r = x_i - x_j (nearest image), for a wall contact r = x_i - x_c with x_c the contact point on
+// the wall's surface (walls/wall_contact.hpp). Divided by the volume it is the contact part of
+// the momentum flux, positive in compression (Walton's eq. for p_ij; the wall is a body outside
+// the particles whose branch vector is zero). Rows are r, columns are F, so with friction the
+// tensor is not symmetric and both off-diagonal parts are kept.
+// wall_loads[w]: the total force on wall w and its torque about the wall's reference point
+// (walls/*.hpp), summed over its contacts; empty in scenes without walls.
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstddef>
+#include <vector>
+
+#include "bagnold/vec.hpp"
 
 namespace bagnold {
+
+template <int D>
+struct WallLoad {
+  Vec<D> force = Vec<D>::Zero();      ///< on the wall (minus the sum of its contact forces on particles)
+  AngVec<D> torque = AngVec<D>::Zero();  ///< on the wall, about its reference point
+  std::size_t contacts = 0;
+
+  void add(const WallLoad& o) {
+    force += o.force;
+    torque += o.torque;
+    contacts += o.contacts;
+  }
+};
 
 template <int D>
 struct ContactTally {
@@ -22,6 +41,7 @@ struct ContactTally {
   double overlap_max_ratio = 0.0; ///< largest overlap / (r_i + r_j) (wall: / (2 r_i))
   std::size_t worst_i = 0;        ///< slots of the pair with the largest overlap ratio
   std::size_t worst_j = 0;        ///< (== worst_i for a wall contact)
+  std::vector<WallLoad<D>> wall_loads;  ///< per wall (sized by the wall pass)
 
   void merge(const ContactTally& o) {
     contact_stress_sum += o.contact_stress_sum;
@@ -34,6 +54,8 @@ struct ContactTally {
       worst_i = o.worst_i;
       worst_j = o.worst_j;
     }
+    if (wall_loads.size() < o.wall_loads.size()) wall_loads.resize(o.wall_loads.size());
+    for (std::size_t w = 0; w < o.wall_loads.size(); ++w) wall_loads[w].add(o.wall_loads[w]);
   }
 
   void record_overlap(double overlap, double ratio, std::size_t i, std::size_t j) {

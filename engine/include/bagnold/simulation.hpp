@@ -46,7 +46,7 @@
 #include "bagnold/parallel.hpp"
 #include "bagnold/particles.hpp"
 #include "bagnold/step_timing.hpp"
-#include "bagnold/wall.hpp"
+#include "bagnold/wall_forces.hpp"
 
 namespace bagnold {
 
@@ -58,7 +58,8 @@ struct SimulationFailure : std::runtime_error {
 /// Everything needed to continue a run bit-identically: the particles (including the forces of
 /// the last step, which the next half kick uses), the clock, the Lees-Edwards offset, and the
 /// contact history of every touching pair and wall contact. Histories are flattened to doubles
-/// (each law's History is a trivially copyable struct of doubles).
+/// (each law's History is a trivially copyable struct of doubles); both are sparse (touching
+/// contacts only) and keyed by slot.
 template <int D>
 struct Checkpoint {
   Particles<D> particles;
@@ -67,7 +68,8 @@ struct Checkpoint {
   double offset_unwrapped = 0.0;
   std::vector<std::uint32_t> pair_i, pair_j;  ///< slots of each stored pair history
   std::vector<double> pair_history;           ///< history_doubles values per pair
-  std::vector<double> wall_history;           ///< per (wall, particle), history_doubles each
+  std::vector<std::uint32_t> wall_index, wall_slot;  ///< wall and slot of each stored wall contact
+  std::vector<double> wall_history;                  ///< history_doubles values per wall contact
   std::size_t history_doubles = 0;
 };
 
@@ -79,26 +81,35 @@ class Simulation {
   using Forces = ContactForces<D, Normal, Tangential>;
   static constexpr bool kRotation = Tangential::kHasTorque;
 
+  using Walls = std::vector<Wall<D, Normal, Tangential>>;
+
+  /// Walls of their own materials (each wall's laws).
   Simulation(Particles<D> particles, Box<D> box, Normal normal, Tangential tangential, double dt,
-             double skin, Vec<D> gravity = Vec<D>::Zero(), std::vector<PlaneWall<D>> walls = {})
-      : p_(std::move(particles)), box_(box), nl_(skin), forces_(normal, tangential), dt_(dt),
-        gravity_(gravity) {
+             double skin, Vec<D> gravity, Walls walls)
+      : p_(std::move(particles)), box_(box), nl_(skin), forces_(normal, tangential), walls_(std::move(walls)),
+        dt_(dt), gravity_(gravity) {
     if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be positive");
-    forces_.set_walls(walls, p_.size());
+    walls_.check_fits(box_, p_.max_radius());
     for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.v[i]);
     // p.v holds full-step velocities here (kick_pending_ false): the first pass kicks only once
     rebuild();
-    forces_.template compute<false>(p_, box_, nl_, dt_);
+    compute_forces<false, false>(nullptr, StoredVelocity<D>{});
   }
+
+  /// Walls of the particles' material (the particles' laws on every wall).
+  Simulation(Particles<D> particles, Box<D> box, Normal normal, Tangential tangential, double dt,
+             double skin, Vec<D> gravity = Vec<D>::Zero(), std::vector<WallShape<D>> walls = {})
+      : Simulation(std::move(particles), box, normal, tangential, dt, skin, gravity,
+                   same_material(walls, normal, tangential)) {}
 
   /// Continue from a checkpoint taken by a simulation with the same laws, box and walls.
   Simulation(RestoreTag, const Checkpoint<D>& cp, Box<D> box, Normal normal, Tangential tangential,
-             double dt, double skin, Vec<D> gravity = Vec<D>::Zero(), std::vector<PlaneWall<D>> walls = {})
-      : p_(cp.particles), box_(box), nl_(skin), forces_(normal, tangential), dt_(dt), gravity_(gravity),
-        step_(cp.step), time_(cp.time) {
+             double dt, double skin, Vec<D> gravity, Walls walls)
+      : p_(cp.particles), box_(box), nl_(skin), forces_(normal, tangential), walls_(std::move(walls)), dt_(dt),
+        gravity_(gravity), step_(cp.step), time_(cp.time) {
     using H = typename Forces::PairHistory;
     box_.set_offset_unwrapped(cp.offset_unwrapped);
-    forces_.set_walls(walls, p_.size());
+    walls_.check_fits(box_, p_.max_radius());
     rebuild();
     if constexpr (Forces::kHistory) {
       if (cp.history_doubles != H::kDoubles) {
@@ -115,13 +126,26 @@ class Simulation {
         }
         hist[it - nl_.partner.begin()].load(&cp.pair_history[k * cp.history_doubles]);
       }
-      auto& wh = forces_.wall_history();
-      if (cp.wall_history.size() != wh.size() * cp.history_doubles) {
-        throw std::invalid_argument("checkpoint wall history does not match the walls");
+      if (cp.wall_index.size() != cp.wall_slot.size() ||
+          cp.wall_history.size() != cp.wall_slot.size() * cp.history_doubles) {
+        throw std::invalid_argument("checkpoint wall history is inconsistent");
       }
-      for (std::size_t k = 0; k < wh.size(); ++k) wh[k].load(&cp.wall_history[k * cp.history_doubles]);
+      std::vector<std::vector<typename WallForces<D, Normal, Tangential>::Entry>> lists(walls_.size());
+      for (std::size_t k = 0; k < cp.wall_slot.size(); ++k) {
+        if (cp.wall_index[k] >= walls_.size()) {
+          throw std::invalid_argument("checkpoint wall history names a wall the simulation does not have");
+        }
+        typename WallForces<D, Normal, Tangential>::Entry e{cp.wall_slot[k], {}};
+        e.history.load(&cp.wall_history[k * cp.history_doubles]);
+        lists[cp.wall_index[k]].push_back(e);
+      }
+      for (std::size_t w = 0; w < walls_.size(); ++w) walls_.set_history(w, std::move(lists[w]), p_.size());
     }
   }
+
+  Simulation(RestoreTag tag, const Checkpoint<D>& cp, Box<D> box, Normal normal, Tangential tangential,
+             double dt, double skin, Vec<D> gravity = Vec<D>::Zero(), std::vector<WallShape<D>> walls = {})
+      : Simulation(tag, cp, box, normal, tangential, dt, skin, gravity, same_material(walls, normal, tangential)) {}
 
   /// The state as it is now (between steps); see Checkpoint.
   Checkpoint<D> checkpoint() const {
@@ -144,9 +168,14 @@ class Simulation {
           hist[k].save(cp.pair_history.data() + cp.pair_history.size() - H::kDoubles);
         }
       }
-      const auto& wh = forces_.wall_history();
-      cp.wall_history.resize(wh.size() * H::kDoubles);
-      for (std::size_t k = 0; k < wh.size(); ++k) wh[k].save(&cp.wall_history[k * H::kDoubles]);
+      for (std::size_t w = 0; w < walls_.size(); ++w) {
+        for (const auto& e : walls_.history(w)) {
+          cp.wall_index.push_back(static_cast<std::uint32_t>(w));
+          cp.wall_slot.push_back(e.slot);
+          cp.wall_history.resize(cp.wall_history.size() + H::kDoubles);
+          e.history.save(cp.wall_history.data() + cp.wall_history.size() - H::kDoubles);
+        }
+      }
     }
     return cp;
   }
@@ -178,9 +207,9 @@ class Simulation {
     const double t_listed = timing_ ? StepTiming::now() : 0.0;
     const PredictedVelocity vel = predicted_velocity();
     if (tally) {
-      forces_.template compute<true, true>(p_, box_, nl_, dt_, tally, threads_, vel);
+      compute_forces<true, true>(tally, vel);
     } else {
-      forces_.template compute<false, true>(p_, box_, nl_, dt_, nullptr, threads_, vel);
+      compute_forces<false, true>(nullptr, vel);
     }
     kick_pending_ = true;  // step 6, completed by the next step's pass or by synchronise()
     ++step_;
@@ -220,6 +249,7 @@ class Simulation {
   const NeighbourList<D>& neighbours() const { return nl_; }
   Forces& forces() { return forces_; }
   const Forces& forces() const { return forces_; }
+  const WallForces<D, Normal, Tangential>& walls() const { return walls_; }
   double dt() const { return dt_; }
   double time() const { return time_; }
   std::int64_t steps() const { return step_; }
@@ -583,6 +613,28 @@ class Simulation {
     forces_.on_rebuild(nl_);
   }
 
+  // Pair forces, then (only in scenes with walls) the wall pass on each thread's own slots.
+  template <bool Measure, bool Zeroed, class Velocity>
+  void compute_forces(ContactTally<D>* tally, const Velocity& vel) {
+    if (walls_.empty()) {
+      forces_.template compute<Measure, Zeroed>(p_, box_, nl_, dt_, tally, threads_, vel);
+      return;
+    }
+    walls_.begin_step(threads_);
+    const auto wall_pass = [&](std::size_t lo, std::size_t hi, int t, ContactTally<D>* tl) {
+      walls_.template add_forces<Measure>(p_, box_, dt_, lo, hi, t, tl, vel);
+    };
+    forces_.template compute<Measure, Zeroed>(p_, box_, nl_, dt_, tally, threads_, vel, wall_pass);
+    walls_.end_step(threads_);
+  }
+
+  static Walls same_material(const std::vector<WallShape<D>>& shapes, const Normal& normal,
+                             const Tangential& tangential) {
+    Walls walls;
+    for (const auto& s : shapes) walls.push_back({s, normal, tangential});
+    return walls;
+  }
+
   // mutable: reading the state between steps completes the deferred half kick (synchronise), a
   // change of representation, not of the state
   mutable Particles<D> p_;
@@ -590,6 +642,7 @@ class Simulation {
   Box<D> box_;
   NeighbourList<D> nl_;
   Forces forces_;
+  WallForces<D, Normal, Tangential> walls_;
   double dt_;
   Vec<D> gravity_;
   std::vector<Vec<D>> f_old_;      ///< f(t) during the step to t + dt (for v*)

@@ -53,7 +53,12 @@ void write_checkpoint_group(H5File& h5, const std::string& group, const RunCheck
   h5.write_dataset(g + "/history/pair_i", to_int64(cp.state.pair_i), {cp.state.pair_i.size()});
   h5.write_dataset(g + "/history/pair_j", to_int64(cp.state.pair_j), {cp.state.pair_j.size()});
   h5.write_dataset(g + "/history/pair", cp.state.pair_history, {cp.state.pair_history.size()});
+  // wall contacts: sparse, entry k is wall wall_index[k] and slot wall_slot[k], history_doubles
+  // values each in /history/wall (the layout before the wall pass was dense: walls x particles)
+  h5.write_dataset(g + "/history/wall_index", to_int64(cp.state.wall_index), {cp.state.wall_index.size()});
+  h5.write_dataset(g + "/history/wall_slot", to_int64(cp.state.wall_slot), {cp.state.wall_slot.size()});
   h5.write_dataset(g + "/history/wall", cp.state.wall_history, {cp.state.wall_history.size()});
+  h5.write_dataset(g + "/wall_samples", cp.wall_samples, {cp.wall_samples.size()});
   std::vector<double> rows;
   rows.reserve(cp.samples.size() * kSampleColumns.size());
   for (const auto& s : cp.samples) rows.insert(rows.end(), s.values.begin(), s.values.end());
@@ -107,7 +112,13 @@ RunCheckpoint read_run_checkpoint(const std::string& path, const std::string& gr
   for (auto k : h5.read_int64(g + "/history/pair_i")) cp.state.pair_i.push_back(static_cast<std::uint32_t>(k));
   for (auto k : h5.read_int64(g + "/history/pair_j")) cp.state.pair_j.push_back(static_cast<std::uint32_t>(k));
   cp.state.pair_history = h5.read_doubles(g + "/history/pair");
+  if (!h5.exists(g + "/history/wall_slot")) {
+    throw std::runtime_error("checkpoint `" + path + "` was written by an engine with the dense wall history layout");
+  }
+  for (auto k : h5.read_int64(g + "/history/wall_index")) cp.state.wall_index.push_back(static_cast<std::uint32_t>(k));
+  for (auto k : h5.read_int64(g + "/history/wall_slot")) cp.state.wall_slot.push_back(static_cast<std::uint32_t>(k));
   cp.state.wall_history = h5.read_doubles(g + "/history/wall");
+  cp.wall_samples = h5.read_doubles(g + "/wall_samples");
   std::vector<hsize_t> dims;
   const auto rows = h5.read_doubles(g + "/samples", &dims);
   if (dims.size() != 2 || dims[1] != kSampleColumns.size()) {

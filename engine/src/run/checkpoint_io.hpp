@@ -15,6 +15,7 @@ struct RunCheckpoint {
   Checkpoint<3> state;
   std::vector<ShearSample> samples;
   std::string scene_toml;  ///< the resolved scene the run was started with
+  std::vector<double> wall_samples;  ///< WallSamples::rows (wall_loads.hpp); empty without walls
 };
 
 void write_run_checkpoint(const std::string& path, const RunCheckpoint& cp);

@@ -27,7 +27,11 @@ InitialState explicit_state(const SceneConfig& sc) {
     st.particles.w[i] = to_vec(ps.angular_velocity);
   }
   for (const auto& w : sc.walls) {
-    st.walls.push_back({to_vec(w.point), to_vec(w.normal), to_vec(w.velocity)});
+    if (w.shape == "cylinder") {
+      st.walls.push_back(CylinderWall<3>{to_vec(w.centre), w.radius, to_vec(w.velocity), w.spin});
+    } else {
+      st.walls.push_back(PlaneWall<3>{to_vec(w.point), to_vec(w.normal), to_vec(w.velocity)});
+    }
   }
   st.gravity = to_vec(sc.gravity);
   return st;

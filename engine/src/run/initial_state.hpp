@@ -6,14 +6,14 @@
 #include "bagnold/box.hpp"
 #include "bagnold/particles.hpp"
 #include "bagnold/scene/scene.hpp"
-#include "bagnold/wall.hpp"
+#include "bagnold/walls/wall_shape.hpp"
 
 namespace bagnold {
 
 struct InitialState {
   Particles<3> particles;
   Box<3> box;
-  std::vector<PlaneWall<3>> walls;
+  std::vector<WallShape<3>> walls;  ///< the scene's walls, in order (their laws: laws_from_scene)
   Vec3 gravity = Vec3::Zero();
 };
 

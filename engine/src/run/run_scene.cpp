@@ -18,6 +18,7 @@
 #include "checkpoint_io.hpp"
 #include "initial_state.hpp"
 #include "laws_from_scene.hpp"
+#include "wall_loads.hpp"
 
 namespace bagnold {
 
@@ -63,7 +64,7 @@ double drive_energy(const Sim& sim) {
   for (std::size_t i = 0; i < p.size(); ++i) mass += p.fixed[i] ? 0.0 : p.mass[i];
   const double u = sim.box().image_speed();
   double v_wall = 0.0;
-  for (const auto& w : sim.forces().walls()) v_wall = std::max(v_wall, w.velocity.norm());
+  for (const auto& w : sim.walls().walls()) v_wall = std::max(v_wall, max_speed(w.shape));
   return 0.5 * mass * (u * u + v_wall * v_wall) + mass * sim.gravity().norm() * sim.box().length().maxCoeff();
 }
 
@@ -95,8 +96,14 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   const auto total_steps = static_cast<std::int64_t>(std::ceil(run_time / dt - 1e-9));
 
   using Sim = Simulation<3, Normal, Tangential>;
+  typename Sim::Walls walls;  // each wall its own laws (same types as the particles')
+  for (std::size_t w = 0; w < st.walls.size(); ++w) {
+    walls.push_back({st.walls[w], std::get<Normal>(laws.walls[w].normal), std::get<Tangential>(laws.walls[w].tangential)});
+  }
   std::unique_ptr<Sim> sim_ptr;
   std::vector<ShearSample> samples;
+  WallSamples wall_samples;
+  wall_samples.walls = walls.size();
   samples.reserve(static_cast<std::size_t>(total_steps / sc.sample_every + 1));
   if (!opt.restart.empty()) {
     RunCheckpoint cp = read_run_checkpoint(opt.restart);
@@ -106,11 +113,17 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
                                    opt.restart));
     }
     sim_ptr = std::make_unique<Sim>(RestoreTag{}, cp.state, st.box, normal, tangential, dt, sc.skin * d,
-                                    st.gravity, st.walls);
+                                    st.gravity, walls);
     samples = std::move(cp.samples);
+    wall_samples.rows = std::move(cp.wall_samples);
+    if (!walls.empty() && (wall_samples.size() != samples.size() ||
+                           wall_samples.rows.size() != wall_samples.size() * wall_samples.width())) {
+      throw std::runtime_error(fmt::format("--restart `{}`: the checkpoint's wall samples do not match its samples",
+                                           opt.restart));
+    }
   } else {
     sim_ptr = std::make_unique<Sim>(std::move(st.particles), st.box, normal, tangential, dt, sc.skin * d,
-                                    st.gravity, st.walls);
+                                    st.gravity, walls);
   }
   Sim& sim = *sim_ptr;
   sim.set_threads(opt.threads);
@@ -119,6 +132,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
 
   std::optional<H5File> h5;
   std::unique_ptr<H5TimeSeries> series;
+  std::unique_ptr<H5TimeSeries> wall_series;  // scenes with walls only
   if (!opt.out_h5.empty()) {
     h5.emplace(H5File::create(opt.out_h5));
     h5->write_string_attribute("/config", "scene_toml", sc.resolved_toml);
@@ -127,6 +141,12 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
     std::vector<std::string> cols(kSampleColumns.begin(), kSampleColumns.end());
     series = std::make_unique<H5TimeSeries>(*h5, "/timeseries", cols);
     for (const auto& old : samples) series->append(old.values);  // restored samples first
+    if (!walls.empty()) {
+      wall_series = std::make_unique<H5TimeSeries>(*h5, "/wall_timeseries", wall_samples.columns());
+      for (std::size_t k = 0; k < wall_samples.size(); ++k) {
+        wall_series->append(std::span<const double>(wall_samples.row(k), wall_samples.width()));
+      }
+    }
   }
   std::vector<std::string> warnings;
   if (dt > laws.contact_time / 5.0) {
@@ -189,13 +209,17 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
         if (sample) {
           samples.push_back(ShearSample::measure(sim.particles(), sim.box(), tally, sim.time(), scales, sim.threads()));
           if (series) series->append(samples.back().values);
+          if (!walls.empty()) {
+            wall_samples.append(sim.time(), tally);
+            if (wall_series) wall_series->append(std::span<const double>(wall_samples.row(wall_samples.size() - 1), wall_samples.width()));
+          }
         }
         if (opt.timing) checks_s += StepTiming::now() - t_check;
       } else {
         sim.step();
       }
       if (s % 1024 == 0) progress.update(static_cast<double>(s));
-      if (save) write_run_checkpoint(opt.checkpoint, {snapshot, samples, sc.resolved_toml});
+      if (save) write_run_checkpoint(opt.checkpoint, {snapshot, samples, sc.resolved_toml, wall_samples.rows});
     }
   } catch (const SimulationFailure& e) {
     result.ok = false;
@@ -210,7 +234,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   Checkpoint<3> last_good;
   if (stop) {
-    Sim replay(RestoreTag{}, snapshot, st.box, normal, tangential, dt, sc.skin * d, st.gravity, st.walls);
+    Sim replay(RestoreTag{}, snapshot, st.box, normal, tangential, dt, sc.skin * d, st.gravity, walls);
     replay.set_threads(opt.threads);
     while (replay.steps() < last_good_step) replay.step();
     last_good = replay.checkpoint();
@@ -293,13 +317,22 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   nlohmann::json sj = nlohmann::json::object();
   for (const auto& [name, v] : steady.values) sj[name] = to_json(v);
   js["steady"] = sj;
+  if (!walls.empty()) {
+    std::vector<std::string> wall_laws;
+    for (const auto& w : laws.walls) wall_laws.push_back(w.description);
+    js["walls"] = wall_samples.summary(st.walls, wall_laws, steady.first_kept);
+  }
 
   if (h5) {
     series->flush();
     series.reset();
+    if (wall_series) {
+      wall_series->flush();
+      wall_series.reset();
+    }
     write_final_state(*h5, final_p, final_time, final_offset, final_step);
     if (stop) {
-      write_checkpoint_group(*h5, "/last_good", {last_good, samples, sc.resolved_toml});
+      write_checkpoint_group(*h5, "/last_good", {last_good, samples, sc.resolved_toml, wall_samples.rows});
       h5->write_string_attribute("/failure", "kind", to_string(stop->stop));
       h5->write_string_attribute("/failure", "message", stop->message);
       h5->write_double_attribute("/failure", "step", static_cast<double>(stop->step));

@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -126,20 +127,67 @@ void parse_explicit(SceneConfig& c, StrictTable& parts, StrictTable& box, Strict
   }
   const auto per = box.booleans("periodic", 3, std::vector<bool>{false, false, false});
   for (int d = 0; d < 3; ++d) c.periodic[d] = per[d];
-  for (auto& w : top.tables("wall")) {
-    WallSpec ws;
-    ws.point = vec3(w, "point", std::nullopt);
-    ws.normal = vec3(w, "normal", std::nullopt);
-    ws.velocity = vec3(w, "velocity", std::array<double, 3>{});
-    const double len = std::sqrt(ws.normal[0] * ws.normal[0] + ws.normal[1] * ws.normal[1] + ws.normal[2] * ws.normal[2]);
-    if (!(len > 0.0)) throw SceneError(fmt::format("scene key `{}`: the normal must not be zero", w.name("normal")));
-    for (double& x : ws.normal) x /= len;
-    w.reject_unknown();
-    c.walls.push_back(ws);
-  }
   StrictTable body = top.table("body", false);
   c.gravity = vec3(body, "gravity", std::array<double, 3>{});
   body.reject_unknown();
+}
+
+// [[wall]] entries, after [contact]: which material keys a wall may give depends on the laws.
+void parse_walls(SceneConfig& c, StrictTable& top) {
+  const ContactSpec& k = c.contact;
+  double r_max = 0.0;
+  for (const auto& p : c.particle_list) r_max = std::max(r_max, 0.5 * p.diameter);
+  for (auto& w : top.tables("wall")) {
+    WallSpec ws;
+    ws.shape = w.choice("shape", {"plane", "cylinder"}, "plane");
+    if (ws.shape == "plane") {
+      ws.point = vec3(w, "point", std::nullopt);
+      ws.normal = vec3(w, "normal", std::nullopt);
+      const double len = std::sqrt(ws.normal[0] * ws.normal[0] + ws.normal[1] * ws.normal[1] + ws.normal[2] * ws.normal[2]);
+      if (!(len > 0.0)) throw SceneError(fmt::format("scene key `{}`: the normal must not be zero", w.name("normal")));
+      for (double& x : ws.normal) x /= len;
+    } else {
+      ws.centre = vec3(w, "centre", std::nullopt);
+      ws.radius = w.number_in("radius", 0.0, kInf, std::nullopt, true, true);
+      ws.spin = w.number("spin", 0.0);
+      for (int d = 0; d < 2; ++d) {
+        // only the nearest image of the cylinder is tested (walls/cylinder_wall.hpp)
+        if (c.periodic[d] && !(ws.radius + r_max < 0.5 * c.box_length[d])) {
+          throw SceneError(fmt::format(
+              "scene key `{}` = {:g}: with the largest particle radius {:g} it must be below half the periodic "
+              "box side {} = {:g}",
+              w.name("radius"), ws.radius, r_max, "xy"[d], c.box_length[d]));
+        }
+      }
+    }
+    ws.velocity = vec3(w, "velocity", std::array<double, 3>{});
+    // the wall's material: each key it gives replaces the particles' [contact] value for its contacts
+    const auto refuse = [&](const char* key, const std::string& why) {
+      if (w.has(key)) throw SceneError(fmt::format("scene key `{}`: {}", w.name(key), why));
+    };
+    if (w.has("restitution")) ws.restitution = w.number_in("restitution", 0.0, 1.0, std::nullopt, true, false);
+    if (k.tangential == "none") {
+      refuse("friction", "the particles are smooth (contact.tangential = \"none\"), so walls have no friction");
+    }
+    if (w.has("friction")) ws.friction = w.number_in("friction", 0.0, kInf, std::nullopt);
+    if (k.normal == "hertz") {
+      refuse("stiffness", "with contact.normal = \"hertz\" a wall gives `youngs_modulus`, `poisson_ratio` or `rigid`");
+      ws.rigid = w.boolean("rigid", false);
+      if (ws.rigid) {
+        refuse("youngs_modulus", "a rigid wall has no Young's modulus (rigid = true)");
+        refuse("poisson_ratio", "a rigid wall has no Poisson ratio (rigid = true)");
+      }
+      if (w.has("youngs_modulus")) ws.youngs_modulus = w.number_in("youngs_modulus", 0.0, kInf, std::nullopt, true, true);
+      if (w.has("poisson_ratio")) ws.poisson_ratio = w.number_in("poisson_ratio", -1.0, 0.5, std::nullopt, true, true);
+    } else {
+      for (const char* key : {"youngs_modulus", "poisson_ratio", "rigid"}) {
+        refuse(key, fmt::format("only with contact.normal = \"hertz\" (a {} wall gives `stiffness`)", k.normal));
+      }
+      if (w.has("stiffness")) ws.stiffness = w.number_in("stiffness", 0.0, kInf, std::nullopt, true, true);
+    }
+    w.reject_unknown();
+    c.walls.push_back(ws);
+  }
 }
 
 }  // namespace
@@ -272,6 +320,7 @@ SceneConfig parse_scene(const std::string& toml_text, const std::vector<std::str
     k.friction = ct.number_in("friction", 0.0, kInf, std::nullopt);
   }
   ct.reject_unknown();
+  if (c.explicit_particles()) parse_walls(c, top);
 
   StrictTable run = top.table("run");
   if (c.sheared()) {

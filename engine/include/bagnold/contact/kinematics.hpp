@@ -1,8 +1,9 @@
 #pragma once
 // What a contact law is told about one contact, and what every law provides.
 //
-// The force loop (bagnold/force_loop.hpp) computes this once per touching pair (or particle-wall
-// contact) and passes it to the normal law, then the tangential law. Laws are small value types
+// The pair loop (contact_forces.hpp) computes this once per touching pair, the wall pass
+// (wall_forces.hpp) once per particle-wall contact, and passes it to the normal law, then the
+// tangential law. Laws are small value types
 // with no knowledge of boxes, neighbour lists or particle storage (HOOMD's "evaluator" idea).
 //
 // Sign conventions, shared by all laws:
@@ -13,7 +14,7 @@
 //   vt           tangential velocity of i's surface relative to j's at the contact point:
 //                (v_i - v_j + w_i x (-a_i n) - w_j x (a_j n)) minus its normal part, with the
 //                lever arms a = r - delta/2 for a pair (contact point mid-overlap, so that
-//                a_i + a_j = |x_i - x_j|) and a = r_i for a wall (contact_forces.hpp).
+//                a_i + a_j = |x_i - x_j|) and a = r_i for a wall (wall_forces.hpp).
 //   fn           returned by the normal law; positive = repulsive. Whether a law may return
 //                fn < 0 (a dashpot pulling at the end of a contact) is each law's documented
 //                choice (see `limit_damping` in the laws).

@@ -28,10 +28,22 @@ struct ParticleSpec {
   bool fixed = false;
 };
 
+/// A [[wall]] entry. Its material keys are optional; each one not given takes the particles'
+/// [contact] value (laws_from_scene.cpp builds the wall's laws from them).
 struct WallSpec {
-  std::array<double, 3> point{};
-  std::array<double, 3> normal{0.0, 1.0, 0.0};  ///< unit inward normal (normalised by the parser)
+  std::string shape = "plane";                  ///< plane | cylinder (axis along z)
+  std::array<double, 3> point{};                ///< plane: a point of it
+  std::array<double, 3> normal{0.0, 1.0, 0.0};  ///< plane: unit inward normal (normalised by the parser)
+  std::array<double, 3> centre{};               ///< cylinder: a point of its axis
+  double radius = 0.0;                          ///< cylinder
+  double spin = 0.0;                            ///< cylinder: angular velocity about +z
   std::array<double, 3> velocity{};
+  std::optional<double> restitution;     ///< e of a sphere-wall contact
+  std::optional<double> friction;        ///< mu of a sphere-wall contact (tangential laws)
+  std::optional<double> stiffness;       ///< k (linear) or K1 (walton_braun) of a sphere-wall contact
+  std::optional<double> youngs_modulus;  ///< hertz: the wall's own E
+  std::optional<double> poisson_ratio;   ///< hertz: the wall's own nu
+  bool rigid = false;                    ///< hertz: E = infinity (the sphere alone deforms)
 };
 
 struct ContactSpec {
