@@ -1,5 +1,6 @@
 // A run stopped and continued from its checkpoint matches an uninterrupted run bit for bit
-// (sheared, frictional, with history-carrying laws), and a checkpoint from other laws is refused.
+// (sheared, frictional, with history-carrying laws; and a pile on frictional walls of their own
+// material, whose sparse wall history must come back), and a checkpoint from other laws is refused.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -57,6 +58,53 @@ TEST(Checkpoint, LinearFrictionalShearRestartsBitIdentically) {
 
 TEST(Checkpoint, WaltonBraunFrictionalShearRestartsBitIdentically) {
   expect_bit_identical_restart(WaltonBraun::from_restitution(1e5, 0.8));
+}
+
+TEST(Checkpoint, PileOnFrictionalWallsRestartsBitIdentically) {
+  using Normal = WaltonBraun;
+  using Sim = Simulation<3, Normal, TangentialSpring>;
+  const Normal normal = WaltonBraun::from_restitution(1e5, 0.8);
+  const TangentialSpring tang = TangentialSpring::from_normal_stiffness(1e5, 0.5);
+  // x periodic; a floor of another material (stiffer, more dissipative, less friction) and two
+  // glass-like side walls across z, one sliding
+  Box<3> box(Vec3::Zero(), Vec3(6.0, 20.0, 4.0), {true, false, false});
+  const Sim::Walls walls{
+      {PlaneWall<3>{Vec3::Zero(), Vec3::UnitY(), Vec3::Zero()}, WaltonBraun::from_restitution(2e5, 0.6),
+       TangentialSpring::from_normal_stiffness(2e5, 0.3)},
+      {PlaneWall<3>{Vec3::Zero(), Vec3::UnitZ(), Vec3(0.5, 0.0, 0.0)}, normal, tang},
+      {PlaneWall<3>{Vec3(0.0, 0.0, 4.0), -Vec3::UnitZ(), Vec3::Zero()}, normal, tang}};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Particles<3> p;
+  for (int ix = 0; ix < 5; ++ix)
+    for (int iy = 0; iy < 3; ++iy)
+      for (int iz = 0; iz < 3; ++iz)
+        p.add(Vec3(0.6 + 1.15 * ix, 0.6 + 1.1 * iy, 0.55 + 1.45 * iz), Vec3(u(rng), u(rng), 2 * u(rng)), 0.5, 0.52);
+  const Vec3 g(3.0, -50.0, 0.0);
+  const double dt = 1e-4;
+  // checkpoint at the first step after 1500 with side-wall contacts (they come and go)
+  Sim first(p, box, normal, tang, dt, 0.1, g, walls);
+  int steps = 0;
+  while (steps < 1500 || (first.walls().history(1).empty() && first.walls().history(2).empty())) {
+    first.step();
+    ASSERT_LT(++steps, 30000) << "no side-wall contact";
+  }
+  const Checkpoint<3> cp = first.checkpoint();
+  Sim straight(p, box, normal, tang, dt, 0.1, g, walls);
+  for (int s = 0; s < steps + 3000; ++s) straight.step();
+  std::vector<int> per_wall(3, 0);
+  for (auto w : cp.wall_index) ++per_wall[w];
+  ASSERT_GT(per_wall[0], 0) << "the test needs floor contacts with history at the checkpoint";
+  ASSERT_GT(per_wall[1] + per_wall[2], 0) << "the test needs side-wall contacts at the checkpoint";
+  Sim resumed(RestoreTag{}, cp, box, normal, tang, dt, 0.1, g, walls);
+  for (int s = 0; s < 3000; ++s) resumed.step();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(resumed.particles().x[i], straight.particles().x[i]) << "particle " << i;
+    ASSERT_EQ(resumed.particles().v[i], straight.particles().v[i]) << "particle " << i;
+    ASSERT_EQ(resumed.particles().w[i], straight.particles().w[i]) << "particle " << i;
+  }
+  EXPECT_THROW(Sim(RestoreTag{}, cp, box, normal, tang, dt, 0.1, g, std::vector<WallShape<3>>{}), std::invalid_argument)
+      << "a checkpoint with wall contacts restored into a simulation without those walls";
 }
 
 }  // namespace
