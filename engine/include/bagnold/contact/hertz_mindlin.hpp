@@ -26,6 +26,12 @@
 // contact_time() returns this undamped value for any e (damping shortens the force duration a
 // little; used to choose dt, the elastic value is the conservative one).
 //
+// Walls (wall_forces.hpp): a sphere-wall contact has R* = r_i, m* = m_i and E* from the sphere's
+// (E, nu) and the wall's own ([[wall]] `youngs_modulus`, `poisson_ratio`, each defaulting to the
+// particles' value, so a wall that gives neither is made of the sphere's material, E* = E / (2 (1 -
+// nu^2)); `rigid = true` is ElasticMaterial::rigid(), E* = E / (1 - nu^2)), and the wall's own e
+// (`restitution`). src/run/laws_from_scene.hpp.
+//
 // Units: E* force/area, R* length, m* mass; fn force. Sign conventions: kinematics.hpp.
 #include <algorithm>
 #include <cmath>

@@ -8,6 +8,9 @@
 // e is exact only if the contact ends when delta returns to 0, which means the dashpot pulls
 // (fn < 0) for a short time at the end; that is the classic model and LAMMPS gran/hooke's default.
 // `limit_damping = true` clamps fn >= 0 instead (no attraction, e then slightly above input).
+// Walls (wall_forces.hpp): a sphere-wall contact is this law with m* = m_i and the wall's own k
+// and e ([[wall]] `stiffness`, `restitution`; each not given is the particles' [contact] value,
+// src/run/laws_from_scene.hpp), so it rebounds from that wall with the wall's e.
 #include <cmath>
 #include <numbers>
 

@@ -49,6 +49,9 @@
 // (1 after a reversal). Value-initialised (all 0) = a fresh contact on first loading.
 // Units: G* force/area, a length, ft force. Signs: kinematics.hpp (ft is the force on i; j gets
 // -ft).
+// Walls (wall_forces.hpp): a sphere-wall contact uses the wall's own mu ([[wall]] `friction`) and
+// G* from the sphere's and the wall's materials (`youngs_modulus`, `poisson_ratio` or `rigid`, as
+// for HertzNormal); each key not given is the particles' value (src/run/laws_from_scene.hpp).
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>

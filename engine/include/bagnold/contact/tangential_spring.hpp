@@ -31,6 +31,11 @@
 // History is one type per law, as the interface in kinematics.hpp asks; in 2-D it costs one
 // double per contact.
 //
+// Walls (wall_forces.hpp): a sphere-wall contact uses the wall's own mu ([[wall]] `friction`) and
+// stiffness: kt = ratio x the wall's k (TangentialSpring), or G* from the sphere's and the
+// wall's materials (MindlinTangentialSpring, as for HertzNormal); each key not given is the
+// particles' [contact] value (src/run/laws_from_scene.hpp). The lever arm is r_i (wall_forces.hpp).
+//
 // Units: kt force/length, G* force/area, gamma_t force*time/length, xi length. Sign
 // conventions: kinematics.hpp.
 #include <cmath>

@@ -29,6 +29,12 @@
 //   e(v) = [1 + S v sqrt(m*/K1)]^(-1/2),
 // which falls as impact speed rises and tends to 1 as v -> 0 (no inelastic collapse).
 //
+// Walls (wall_forces.hpp): a sphere-wall contact is this law with m* = m_i and the wall's own K1
+// and e ([[wall]] `stiffness`, `restitution`, each defaulting to [contact]; laws_from_scene.hpp).
+// With a reference speed, a wall's e is, like the particles', the e of the reference pair (m* =
+// m_ref, half a reference sphere) at that speed; the sphere-wall impact at that speed, with m* =
+// m_i, rebounds a little lower (e(v) above).
+//
 // Units: stiffnesses force/length, overlaps length, S 1/length. Sign conventions: kinematics.hpp.
 #include <algorithm>
 #include <cmath>
