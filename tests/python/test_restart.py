@@ -76,3 +76,74 @@ def test_restart_with_another_scene_is_refused(bagnold_exe, tmp_path):
                         "--summary", tmp_path / "t.json"],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "different scene" in r.stderr
+
+
+def wall_pile_scene():
+    """20 frictional spheres dropped between two side walls onto a floor of its own material."""
+    parts = []
+    for k in range(20):
+        x, y, z = 0.6 + 1.1 * (k % 4), 0.7 + 1.2 * (k // 8), 0.6 + 1.3 * ((k // 4) % 2)
+        parts.append(f"[[particles.list]]\nposition = [{x}, {y}, {z}]\n"
+                     f"velocity = [{0.1 * (k % 3)}, -0.5, {0.2 * (k % 2) - 0.1}]\ndiameter = 1.0\ndensity = 1.0")
+    return "[particles]\n" + "\n".join(parts) + """
+[box]
+boundary = "explicit"
+lo = [0.0, 0.0, 0.0]
+length = [4.5, 20.0, 2.6]
+periodic = [true, false, false]
+[[wall]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+restitution = 0.5
+friction = 0.8
+stiffness = 4.0e4
+[[wall]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+friction = 0.1
+[[wall]]
+point = [0.0, 0.0, 2.6]
+normal = [0.0, 0.0, -1.0]
+velocity = [0.2, 0.0, 0.0]
+[body]
+gravity = [0.4, -1.0, 0.0]
+[contact]
+normal = "walton_braun"
+restitution = 0.8
+stiffness = 2.0e4
+tangential = "spring"
+friction = 0.5
+[run]
+time = 12.0
+checkpoint_every = 7919
+[measure]
+every = 25
+transient_time = 2.0
+"""
+
+
+def test_wall_scene_restarts_bit_identically_with_its_wall_loads(bagnold_exe, tmp_path):
+    # the checkpoint left by a complete run is its last one, before the end: restarting from it
+    # replays the rest, which must end as the uninterrupted run did (sparse wall history restored)
+    scene = tmp_path / "pile.toml"
+    scene.write_text(wall_pile_scene())
+    ckpt = tmp_path / "pile.ckpt"
+    ref = subprocess.run([bagnold_exe, "run", scene, "--out", tmp_path / "ref.h5", "--summary", tmp_path / "ref.json",
+                          "--checkpoint", ckpt, "--quiet"], capture_output=True, text=True)
+    assert ref.returncode == 0, ref.stderr
+    a = json.loads((tmp_path / "ref.json").read_text())
+    with h5py.File(ckpt, "r") as f:
+        assert 0 < f.attrs["step"] < a["steps"]
+        assert len(f["history/wall_slot"]) > 0, "the test needs wall contacts with history at the checkpoint"
+    r = subprocess.run([bagnold_exe, "run", scene, "--restart", ckpt, "--checkpoint", tmp_path / "b.ckpt", "--out", tmp_path / "b.h5",
+                        "--summary", tmp_path / "b.json", "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    b = json.loads((tmp_path / "b.json").read_text())
+    assert a["steady"] == b["steady"] and a["walls"] == b["walls"]
+    assert a["walls"][0]["contacts"] > 0 and "e=0.5" in a["walls"][0]["laws"]
+    with h5py.File(tmp_path / "ref.h5", "r") as fa, h5py.File(tmp_path / "b.h5", "r") as fb:
+        for group in ("timeseries", "wall_timeseries"):
+            for k in fa[group]:
+                assert np.array_equal(fa[group][k][:], fb[group][k][:]), (group, k)
+        for k in ("x", "v", "w"):
+            assert np.array_equal(fa["final"][k][:], fb["final"][k][:]), k
