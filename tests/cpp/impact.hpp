@@ -44,7 +44,7 @@ struct ContactRecord {
 template <int D, class N, class T>
 std::pair<double, Vec<D>> contact_geometry(const Simulation<D, N, T>& sim) {
   const auto& p = sim.particles();
-  const auto& walls = sim.walls().walls();
+  const auto& walls = sim.wall_forces().walls();
   if (!walls.empty()) {
     const PlaneWall<D>& w = std::get<PlaneWall<D>>(walls.front().shape);
     return {p.radius[0] - (p.x[0] - w.point).dot(w.normal), w.normal};

@@ -85,7 +85,7 @@ TEST(Checkpoint, PileOnFrictionalWallsRestartsBitIdentically) {
   // checkpoint at the first step after 1500 with side-wall contacts (they come and go)
   Sim first(p, box, normal, tang, dt, 0.1, g, walls);
   int steps = 0;
-  while (steps < 1500 || (first.walls().history(1).empty() && first.walls().history(2).empty())) {
+  while (steps < 1500 || (first.wall_forces().history(1).empty() && first.wall_forces().history(2).empty())) {
     first.step();
     ASSERT_LT(++steps, 30000) << "no side-wall contact";
   }

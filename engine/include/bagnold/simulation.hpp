@@ -126,20 +126,7 @@ class Simulation {
         }
         hist[it - nl_.partner.begin()].load(&cp.pair_history[k * cp.history_doubles]);
       }
-      if (cp.wall_index.size() != cp.wall_slot.size() ||
-          cp.wall_history.size() != cp.wall_slot.size() * cp.history_doubles) {
-        throw std::invalid_argument("checkpoint wall history is inconsistent");
-      }
-      std::vector<std::vector<typename WallForces<D, Normal, Tangential>::Entry>> lists(walls_.size());
-      for (std::size_t k = 0; k < cp.wall_slot.size(); ++k) {
-        if (cp.wall_index[k] >= walls_.size()) {
-          throw std::invalid_argument("checkpoint wall history names a wall the simulation does not have");
-        }
-        typename WallForces<D, Normal, Tangential>::Entry e{cp.wall_slot[k], {}};
-        e.history.load(&cp.wall_history[k * cp.history_doubles]);
-        lists[cp.wall_index[k]].push_back(e);
-      }
-      for (std::size_t w = 0; w < walls_.size(); ++w) walls_.set_history(w, std::move(lists[w]), p_.size());
+      walls_.load_history(cp.wall_index, cp.wall_slot, cp.wall_history, p_.size());
     }
   }
 
@@ -168,14 +155,7 @@ class Simulation {
           hist[k].save(cp.pair_history.data() + cp.pair_history.size() - H::kDoubles);
         }
       }
-      for (std::size_t w = 0; w < walls_.size(); ++w) {
-        for (const auto& e : walls_.history(w)) {
-          cp.wall_index.push_back(static_cast<std::uint32_t>(w));
-          cp.wall_slot.push_back(e.slot);
-          cp.wall_history.resize(cp.wall_history.size() + H::kDoubles);
-          e.history.save(cp.wall_history.data() + cp.wall_history.size() - H::kDoubles);
-        }
-      }
+      walls_.save_history(cp.wall_index, cp.wall_slot, cp.wall_history);
     }
     return cp;
   }
@@ -249,7 +229,7 @@ class Simulation {
   const NeighbourList<D>& neighbours() const { return nl_; }
   Forces& forces() { return forces_; }
   const Forces& forces() const { return forces_; }
-  const WallForces<D, Normal, Tangential>& walls() const { return walls_; }
+  const WallForces<D, Normal, Tangential>& wall_forces() const { return walls_; }
   double dt() const { return dt_; }
   double time() const { return time_; }
   std::int64_t steps() const { return step_; }

@@ -69,14 +69,38 @@ class WallForces {
 
   /// Wall w's contacts touching at the last step, ascending by slot (empty without history).
   const std::vector<Entry>& history(std::size_t w) const { return history_[w]; }
-  /// Replace wall w's list (checkpoint restore); refused unless ascending and within n slots.
-  void set_history(std::size_t w, std::vector<Entry> entries, std::size_t n) {
-    for (std::size_t k = 0; k < entries.size(); ++k) {
-      if (entries[k].slot >= n || (k > 0 && entries[k].slot <= entries[k - 1].slot)) {
-        throw std::invalid_argument("wall history: slots must ascend and name particles");
+  /// Flat checkpoint form: entry k is wall index[k], slot slot[k], History::kDoubles values from
+  /// doubles[k * kDoubles] (walls in order, slots ascending within a wall).
+  void save_history(std::vector<std::uint32_t>& index, std::vector<std::uint32_t>& slot,
+                    std::vector<double>& doubles) const {
+    for (std::size_t w = 0; w < history_.size(); ++w) {
+      for (const Entry& e : history_[w]) {
+        index.push_back(static_cast<std::uint32_t>(w));
+        slot.push_back(e.slot);
+        doubles.resize(doubles.size() + History::kDoubles);
+        e.history.save(doubles.data() + doubles.size() - History::kDoubles);
       }
     }
-    history_.at(w) = std::move(entries);
+  }
+  /// The inverse, for a simulation of n particles; refuses a form that does not fit these walls.
+  void load_history(const std::vector<std::uint32_t>& index, const std::vector<std::uint32_t>& slot,
+                    const std::vector<double>& doubles, std::size_t n) {
+    if (index.size() != slot.size() || doubles.size() != slot.size() * History::kDoubles) {
+      throw std::invalid_argument("checkpoint wall history is inconsistent");
+    }
+    for (auto& list : history_) list.clear();
+    for (std::size_t k = 0; k < slot.size(); ++k) {
+      if (index[k] >= history_.size()) {
+        throw std::invalid_argument("checkpoint wall history names a wall the simulation does not have");
+      }
+      std::vector<Entry>& list = history_[index[k]];
+      if (slot[k] >= n || (!list.empty() && slot[k] <= list.back().slot)) {
+        throw std::invalid_argument("checkpoint wall history: slots must ascend and name particles");
+      }
+      Entry e{slot[k], {}};
+      e.history.load(doubles.data() + k * History::kDoubles);
+      list.push_back(e);
+    }
   }
 
   /// Shapes that can reach across a periodic face must fit the box (walls/cylinder_wall.hpp).

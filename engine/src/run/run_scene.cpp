@@ -64,7 +64,7 @@ double drive_energy(const Sim& sim) {
   for (std::size_t i = 0; i < p.size(); ++i) mass += p.fixed[i] ? 0.0 : p.mass[i];
   const double u = sim.box().image_speed();
   double v_wall = 0.0;
-  for (const auto& w : sim.walls().walls()) v_wall = std::max(v_wall, max_speed(w.shape));
+  for (const auto& w : sim.wall_forces().walls()) v_wall = std::max(v_wall, max_speed(w.shape));
   return 0.5 * mass * (u * u + v_wall * v_wall) + mass * sim.gravity().norm() * sim.box().length().maxCoeff();
 }
 
