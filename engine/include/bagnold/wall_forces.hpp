@@ -154,22 +154,6 @@ class WallForces {
     }
   }
 
-  /// Ground truth for tests: every free particle against every wall, fresh histories, stored
-  /// velocities, one thread, no merge: forces and torques added to p.f and p.tau.
-  void add_reference(Particles<D>& p, const Box<D>& box, double dt) const {
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.fixed[i]) continue;
-      for (const auto& wall : walls_) {
-        std::visit([&](const auto& shape) {
-          WallContact<D> c;
-          if (!touch(shape, p.x[i], p.radius[i], box, c)) return;
-          History h{};
-          contact<false>(wall.normal, wall.tangential, p, i, c, dt, h, p.v[i], p.w[i], nullptr, nullptr);
-        }, wall.shape);
-      }
-    }
-  }
-
  private:
   template <bool Measure, class Shape, class Velocity>
   static void slots(const Shape shape, const Wall<D, Normal, Tangential>& wall, Particles<D>& p, const Box<D>& box,
