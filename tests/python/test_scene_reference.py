@@ -77,6 +77,10 @@ DELETE = object()
 HERTZ = {"contact.normal": "hertz", "contact.k_star": DELETE, "contact.youngs_modulus": 1.0e5}
 SPRING = {"contact.tangential": "spring", "contact.friction": 0.5}
 WALTON_BRAUN = {"contact.normal": "walton_braun"}
+CYLINDER = {"wall[].shape": "cylinder", "wall[].point": DELETE, "wall[].normal": DELETE,
+            "wall[].centre": [0.0, -0.2, 0.0], "wall[].radius": 0.1}
+EXPLICIT_HERTZ = {"contact.normal": "hertz", "contact.stiffness": DELETE, "contact.youngs_modulus": 1.0e7,
+                  "run.time": 4.0e-5}  # t_c ~ 4e-4 at E = 1e7: five steps
 
 # (documented key, context, value, companion keys the context needs)
 PROBES = [
@@ -111,6 +115,17 @@ PROBES = [
     ("wall[].point", "explicit", [0.0, 0.0, 0.0], {}),
     ("wall[].normal", "explicit", [0.0, 2.0, 0.0], {}),
     ("wall[].velocity", "explicit", [0.1, 0.0, 0.0], {}),
+    ("wall[].shape", "explicit", "plane", {}),
+    ("wall[].shape", "explicit", "cylinder", CYLINDER),
+    ("wall[].centre", "explicit", [0.0, -0.2, 0.0], CYLINDER),
+    ("wall[].radius", "explicit", 0.1, CYLINDER),
+    ("wall[].spin", "explicit", 2.0, CYLINDER),
+    ("wall[].restitution", "explicit", 0.5, {}),
+    ("wall[].friction", "explicit", 0.2, SPRING),
+    ("wall[].stiffness", "explicit", 5.0e5, {}),
+    ("wall[].youngs_modulus", "explicit", 1.0e8, EXPLICIT_HERTZ),
+    ("wall[].poisson_ratio", "explicit", 0.25, EXPLICIT_HERTZ),
+    ("wall[].rigid", "explicit", True, EXPLICIT_HERTZ),
     ("body.gravity", "explicit", [0.0, -9.81, 0.0], {}),
     ("contact.normal", "sheared", "linear", {}),
     ("contact.normal", "sheared", "walton_braun", {}),

@@ -12,6 +12,7 @@
 
 #include "bagnold/run/shear_observables.hpp"
 #include "bagnold/scene/strict_table.hpp"
+#include "bagnold/walls/wall_shape.hpp"
 
 namespace bagnold {
 
@@ -232,14 +233,17 @@ void check_explicit_state(const SceneConfig& sc, const InitialState& st) {
     }
     if (p.fixed[i]) continue;
     for (std::size_t w = 0; w < st.walls.size(); ++w) {
-      const PlaneWall<3>& wall = st.walls[w];
-      const double gap = (p.x[i] - wall.point).dot(wall.normal);
+      WallContact<3> c{};
+      const bool touching =
+          std::visit([&](const auto& shape) { return touch(shape, p.x[i], p.radius[i], box, c); }, st.walls[w]);
+      if (!touching) continue;
+      const double gap = p.radius[i] - c.overlap;  // centre to the wall's surface, along n
       if (gap < 0.0) {
-        throw SceneError(fmt::format("scene key `{}.position`: the centre lies behind wall[{}] (distance {:g} against "
-                                     "its normal, which points into the region particles may occupy)",
-                                     entry(i), w, gap));
+        throw SceneError(fmt::format("scene key `{}.position`: the centre lies behind wall[{}] ({:g} inside its surface; "
+                                     "a plane's normal points into the region particles may occupy)",
+                                     entry(i), w, -gap));
       }
-      const double ratio = (p.radius[i] - gap) / (2.0 * p.radius[i]);  // as the health check rates a wall contact
+      const double ratio = c.overlap / (2.0 * p.radius[i]);  // as the health check rates a wall contact
       if (ratio > sc.max_overlap) {
         throw SceneError(fmt::format("scene key `{}.position`: overlaps wall[{}] by {:.4g} of its diameter, above "
                                      "run.max_overlap = {:g}",

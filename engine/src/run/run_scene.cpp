@@ -19,6 +19,7 @@
 #include "initial_state.hpp"
 #include "laws_from_scene.hpp"
 #include "run_plan.hpp"
+#include "wall_loads.hpp"
 
 namespace bagnold {
 
@@ -64,7 +65,7 @@ double drive_energy(const Sim& sim) {
   for (std::size_t i = 0; i < p.size(); ++i) mass += p.fixed[i] ? 0.0 : p.mass[i];
   const double u = sim.box().image_speed();
   double v_wall = 0.0;
-  for (const auto& w : sim.forces().walls()) v_wall = std::max(v_wall, w.velocity.norm());
+  for (const auto& w : sim.wall_forces().walls()) v_wall = std::max(v_wall, max_speed(w.shape));
   return 0.5 * mass * (u * u + v_wall * v_wall) + mass * sim.gravity().norm() * sim.box().length().maxCoeff();
 }
 
@@ -83,8 +84,14 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   const std::int64_t total_steps = plan.total_steps;
 
   using Sim = Simulation<3, Normal, Tangential>;
+  typename Sim::Walls walls;  // each wall its own laws (same types as the particles')
+  for (std::size_t w = 0; w < st.walls.size(); ++w) {
+    walls.push_back({st.walls[w], std::get<Normal>(laws.walls[w].normal), std::get<Tangential>(laws.walls[w].tangential)});
+  }
   std::unique_ptr<Sim> sim_ptr;
   std::vector<ShearSample> samples;
+  WallSamples wall_samples;
+  wall_samples.walls = walls.size();
   samples.reserve(static_cast<std::size_t>(total_steps / sc.sample_every + 1));
   RunCounters before;  // counted up to the checkpoint a restarted run continues from
   if (!opt.restart.empty()) {
@@ -112,11 +119,17 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
     }
     before = cp.counters;
     sim_ptr = std::make_unique<Sim>(RestoreTag{}, cp.state, st.box, normal, tangential, dt, sc.skin * d,
-                                    st.gravity, st.walls);
+                                    st.gravity, walls);
     samples = std::move(cp.samples);
+    wall_samples.rows = std::move(cp.wall_samples);
+    if (!walls.empty() && (wall_samples.size() != samples.size() ||
+                           wall_samples.rows.size() != wall_samples.size() * wall_samples.width())) {
+      throw std::runtime_error(fmt::format("--restart `{}`: the checkpoint's wall samples do not match its samples",
+                                           opt.restart));
+    }
   } else {
     sim_ptr = std::make_unique<Sim>(std::move(st.particles), st.box, normal, tangential, dt, sc.skin * d,
-                                    st.gravity, st.walls);
+                                    st.gravity, walls);
   }
   Sim& sim = *sim_ptr;
   sim.set_threads(opt.threads);
@@ -125,6 +138,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
 
   std::optional<H5File> h5;
   std::unique_ptr<H5TimeSeries> series;
+  std::unique_ptr<H5TimeSeries> wall_series;  // scenes with walls only
   if (!opt.out_h5.empty()) {
     h5.emplace(H5File::create(opt.out_h5));
     h5->write_string_attribute("/config", "scene_toml", sc.resolved_toml);
@@ -133,6 +147,12 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
     std::vector<std::string> cols(kSampleColumns.begin(), kSampleColumns.end());
     series = std::make_unique<H5TimeSeries>(*h5, "/timeseries", cols);
     for (const auto& old : samples) series->append(old.values);  // restored samples first
+    if (!walls.empty()) {
+      wall_series = std::make_unique<H5TimeSeries>(*h5, "/wall_timeseries", wall_samples.columns());
+      for (std::size_t k = 0; k < wall_samples.size(); ++k) {
+        wall_series->append(std::span<const double>(wall_samples.row(k), wall_samples.width()));
+      }
+    }
   }
   std::vector<std::string> warnings = plan.warnings;
   for (const auto& w : warnings) fmt::print(stderr, "bagnold run: warning: {}\n", w);
@@ -200,13 +220,17 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
         if (sample) {
           samples.push_back(ShearSample::measure(sim.particles(), sim.box(), tally, sim.time(), scales, sim.threads()));
           if (series) series->append(samples.back().values);
+          if (!walls.empty()) {
+            wall_samples.append(sim.time(), tally);
+            if (wall_series) wall_series->append(std::span<const double>(wall_samples.row(wall_samples.size() - 1), wall_samples.width()));
+          }
         }
         if (opt.timing) checks_s += StepTiming::now() - t_check;
       } else {
         sim.step();
       }
       if (s % 1024 == 0) progress.update(static_cast<double>(s));
-      if (save) write_run_checkpoint(opt.checkpoint, {snapshot, samples, sc.resolved_toml, counters()});
+      if (save) write_run_checkpoint(opt.checkpoint, {snapshot, samples, sc.resolved_toml, wall_samples.rows, counters()});
     }
   } catch (const SimulationFailure& e) {
     result.ok = false;
@@ -221,7 +245,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   Checkpoint<3> last_good;
   if (stop) {
-    Sim replay(RestoreTag{}, snapshot, st.box, normal, tangential, dt, sc.skin * d, st.gravity, st.walls);
+    Sim replay(RestoreTag{}, snapshot, st.box, normal, tangential, dt, sc.skin * d, st.gravity, walls);
     replay.set_threads(opt.threads);
     while (replay.steps() < last_good_step) replay.step();
     last_good = replay.checkpoint();
@@ -305,13 +329,22 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   nlohmann::json sj = nlohmann::json::object();
   for (const auto& [name, v] : steady.values) sj[name] = to_json(v);
   js["steady"] = sj;
+  if (!walls.empty()) {
+    std::vector<std::string> wall_laws;
+    for (const auto& w : laws.walls) wall_laws.push_back(w.description);
+    js["walls"] = wall_samples.summary(st.walls, wall_laws, steady.first_kept);
+  }
 
   if (h5) {
     series->flush();
     series.reset();
+    if (wall_series) {
+      wall_series->flush();
+      wall_series.reset();
+    }
     write_final_state(*h5, final_p, final_time, final_offset, final_step);
     if (stop) {
-      write_checkpoint_group(*h5, "/last_good", {last_good, samples, sc.resolved_toml, counters()});
+      write_checkpoint_group(*h5, "/last_good", {last_good, samples, sc.resolved_toml, wall_samples.rows, counters()});
       h5->write_string_attribute("/failure", "kind", to_string(stop->stop));
       h5->write_string_attribute("/failure", "message", stop->message);
       h5->write_double_attribute("/failure", "step", static_cast<double>(stop->step));
@@ -343,7 +376,7 @@ RunResult run_scene(const SceneConfig& sc, const RunOptions& opt) {
     v_char = sc.shear_rate * st.box.length()[1];
   } else if (sc.explicit_particles()) {
     for (const auto& v : st.particles.v) v_char = std::max(v_char, 2.0 * v.norm());
-    for (const auto& w : st.walls) v_char = std::max(v_char, 2.0 * w.velocity.norm());  // a wall hitting a resting sphere
+    for (const auto& w : st.walls) v_char = std::max(v_char, 2.0 * max_speed(w));  // a wall hitting a resting sphere
     v_char = std::max(v_char, std::sqrt(2.0 * st.gravity.norm() * st.box.length().maxCoeff()));
   } else {
     v_char = sc.velocity_fluctuation;
