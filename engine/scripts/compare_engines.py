@@ -113,8 +113,10 @@ def compare(name: str, text: str, args: list[str], old: str, new: str, tmp: path
     for k in ("x", "v", "w"):
         if k in a[1] and (k not in b[1] or not np.array_equal(a[1][k], b[1][k])):
             diffs.append(f"final {k} differs")
-    if a[2].get("steady") != b[2].get("steady"):
-        diffs.append("summary steady values differ")
+    sa, sb = a[2].get("steady", {}), b[2].get("steady", {})
+    if sa != sb:
+        keys = sorted(k for k in set(sa) | set(sb) if sa.get(k) != sb.get(k))
+        diffs.append("summary steady values differ: " + ", ".join(keys))
     return diffs
 
 
