@@ -17,8 +17,9 @@
 //
 // Cells have a width of at least the largest contact distance r_i + r_j and there are at least
 // 5 per side, so a pair that can touch before either leaves its cell sits in neighbouring cells,
-// the nearest image of such a pair is the one the cells name, and no cell appears twice in a
-// stencil. A cell's stencil is its 3x3x3 block, except across a Lees-Edwards face: there the
+// the nearest image of such a pair is the one the cells name (each stencil cell carries its
+// image as a Box PairShift, so a prediction is Box::image_shifted without any rounding), and no
+// cell appears twice in a stencil. A cell's stencil is its 3x3x3 block, except across a Lees-Edwards face: there the
 // image row is displaced by the offset, and 4 cells in x (for offsets between k w and (k+1) w)
 // cover every sphere within a cell width of the row. After a crossing a sphere predicts only
 // against the cells that were not in its old stencil; after a collision it predicts against all.
@@ -307,11 +308,24 @@ class EventDrivenShear {
     return box_.lo()[d] + c * w_[d];
   }
 
-  /// The stencil of cell (cx, cy, cz): the cells whose spheres can touch one in it before either
-  /// leaves its cell. Returns the count written to out (at most 9 + 9 + 12).
-  int stencil(const std::array<int, 3>& c, int* out) const {
+  /// One cell of a stencil and the periodic image (whole periods, Box's PairShift) through which
+  /// its spheres are seen from the stencil's centre cell.
+  struct StencilCell {
+    int cell;
+    PairShift<3> shift;
+  };
+  static int floor_div(int a, int n) { return a >= 0 ? a / n : -((-a + n - 1) / n); }
+  int lees_edwards_k() const {
+    return box_.sheared() ? static_cast<int>(((shift_k_ % nc_[0]) + nc_[0]) % nc_[0]) : 0;
+  }
+
+  /// The stencil of cell c: the cells whose spheres can touch one in c before either leaves its
+  /// cell, with the image of each. Returns the count written to out (at most 9 + 9 + 12).
+  /// Indices are enumerated unwrapped (xr, zr) in the frame of c's neighbourhood; the cell is
+  /// xr mod n and the image n_x = floor(xr / n), which puts the image next to c.
+  int stencil(const std::array<int, 3>& c, StencilCell* out) const {
     int m = 0;
-    const int k = box_.sheared() ? static_cast<int>(((shift_k_ % nc_[0]) + nc_[0]) % nc_[0]) : 0;
+    const int k = lees_edwards_k();
     for (int dy = -1; dy <= 1; ++dy) {
       int y = c[1] + dy;
       int img = 0;
@@ -323,11 +337,16 @@ class EventDrivenShear {
         if (img > 0) { x_lo = c[0] - 2 - k; x_hi = c[0] + 1 - k; }
         else { x_lo = c[0] - 1 + k; x_hi = c[0] + 2 + k; }
       }
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int z = wrap_index(c[2] + dz, nc_[2]);
+      for (int zr = c[2] - 1; zr <= c[2] + 1; ++zr) {
+        const int nz = floor_div(zr, nc_[2]);
+        const int z = zr - nz * nc_[2];
         for (int xr = x_lo; xr <= x_hi; ++xr) {
-          const int x = ((xr % nc_[0]) + nc_[0]) % nc_[0];
-          out[m++] = cell_id(x, y, z);
+          const int nx = floor_div(xr, nc_[0]);
+          StencilCell& sc = out[m++];
+          sc.cell = cell_id(xr - nx * nc_[0], y, z);
+          sc.shift.n[0] = static_cast<std::int8_t>(nx);
+          sc.shift.n[1] = static_cast<std::int8_t>(img);
+          sc.shift.n[2] = static_cast<std::int8_t>(nz);
         }
       }
     }
@@ -336,13 +355,15 @@ class EventDrivenShear {
 
   // ---- prediction ---------------------------------------------------------------------------
   /// Offer i every collision with the spheres of one cell, from the current time.
-  void predict_cell(std::size_t i, const Vec3& xi, int cell) {
+  void predict_cell(std::size_t i, const Vec3& xi, const StencilCell& sc) {
     const double ri = p_.radius[i];
-    for (std::int32_t j = head_[cell]; j >= 0; j = next_[j]) {
+    for (std::int32_t j = head_[sc.cell]; j >= 0; j = next_[j]) {
       if (static_cast<std::size_t>(j) == i) continue;
       const Vec3 xj = position_at(static_cast<std::size_t>(j), now_);
-      const ImagePair<3> ip = image_pair(box_, xi, p_.v[i], xj, p_.v[j]);
-      const double s = collision_time(ip.dr, ip.dv, ri + p_.radius[j]);
+      const PairImage<3> img = box_.image_shifted(xi, xj, sc.shift);
+      Vec3 dv = p_.v[i] - p_.v[j];
+      dv[0] -= img.dvx;
+      const double s = collision_time(img.dr, dv, ri + p_.radius[j]);
       if (s < kNever) calendar_.offer_collision(i, now_ + s, static_cast<std::size_t>(j));
     }
   }
@@ -366,7 +387,7 @@ class EventDrivenShear {
     sync_box(now_);
     const Vec3 xi = position_at(i, now_);
     calendar_.clear_collision(i);
-    int cells[30];
+    StencilCell cells[30];
     const int m = stencil(cc_[i], cells);
     for (int k = 0; k < m; ++k) predict_cell(i, xi, cells[k]);
     predict_crossing(i, xi);
@@ -444,13 +465,13 @@ class EventDrivenShear {
   void predict_new_cells(std::size_t i, const std::array<int, 3>& old) {
     sync_box(now_);
     const Vec3 xi = position_at(i, now_);
-    int cells[30];
+    StencilCell cells[30];
     ++epoch_;
     int m = stencil(old, cells);
-    for (int k = 0; k < m; ++k) stamp_[cells[k]] = epoch_;
+    for (int k = 0; k < m; ++k) stamp_[cells[k].cell] = epoch_;
     m = stencil(cc_[i], cells);
     for (int k = 0; k < m; ++k) {
-      if (stamp_[cells[k]] != epoch_) predict_cell(i, xi, cells[k]);
+      if (stamp_[cells[k].cell] != epoch_) predict_cell(i, xi, cells[k]);
     }
     predict_crossing(i, xi);
     calendar_.update(i);
@@ -464,19 +485,26 @@ class EventDrivenShear {
     ++shift_k_;
     next_shift_ = ((shift_k_ + 1) * w_[0] - offset0_) / speed_;
     sync_box(now_);
-    const int k = static_cast<int>(((shift_k_ % nc_[0]) + nc_[0]) % nc_[0]);
+    const int k = lees_edwards_k();
     const int top = nc_[1] - 1;
     for (int cz = 0; cz < nc_[2]; ++cz) {
       for (int cx = 0; cx < nc_[0]; ++cx) {
         const int c = cell_id(cx, top, cz);
         if (head_[c] < 0) continue;
-        const int xn = (((cx - 2 - k) % nc_[0]) + nc_[0]) % nc_[0];
-        int cells[3];
-        for (int dz = -1; dz <= 1; ++dz) cells[dz + 1] = cell_id(xn, 0, wrap_index(cz + dz, nc_[2]));
+        const int xr = cx - 2 - k;
+        const int nx = floor_div(xr, nc_[0]);
+        StencilCell cells[3];
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int zr = cz + dz, nz = floor_div(zr, nc_[2]);
+          cells[dz + 1].cell = cell_id(xr - nx * nc_[0], 0, zr - nz * nc_[2]);
+          cells[dz + 1].shift.n[0] = static_cast<std::int8_t>(nx);
+          cells[dz + 1].shift.n[1] = 1;
+          cells[dz + 1].shift.n[2] = static_cast<std::int8_t>(nz);
+        }
         for (std::int32_t i = head_[c]; i >= 0; i = next_[i]) {
           const std::size_t ii = static_cast<std::size_t>(i);
           const Vec3 xi = position_at(ii, now_);
-          for (int cell : cells) predict_cell(ii, xi, cell);
+          for (const StencilCell& cell : cells) predict_cell(ii, xi, cell);
           calendar_.update(ii);
         }
       }
