@@ -4,7 +4,7 @@
 // above moves at +gammadot L_y and is displaced by +offset).
 //
 // Between events every sphere moves on a straight line; positions are stored lazily (x_i at the
-// time t_ref[i] of i's last update), so an event touches only its participants. Events:
+// time of i's last update), so an event touches only its participants. Events:
 //   collision      two spheres touch while approaching (hard_sphere_collision.hpp), restitution
 //                  e, or 1 under the TC guard (tc_model.hpp);
 //   cell crossing  a sphere leaves its cell; at a box face it is re-inserted exactly as Box::wrap
@@ -22,7 +22,8 @@
 // cell appears twice in a stencil. A cell's stencil is its 3x3x3 block, except across a Lees-Edwards face: there the
 // image row is displaced by the offset, and 4 cells in x (for offsets between k w and (k+1) w)
 // cover every sphere within a cell width of the row. After a crossing a sphere predicts only
-// against the cells that were not in its old stencil; after a collision it predicts against all.
+// against the layer of cells that was not in its old stencil; after a collision, and after a
+// Lees-Edwards re-insertion (a new image frame), against all.
 //
 // Stress (momentum flux, positive in compression, Walton's p_ij, as in run/shear_observables.hpp)
 // averaged over a measurement window [t0, t1] of length tau:
@@ -131,7 +132,8 @@ class EventDrivenShear {
       shift_k_ = static_cast<long long>(std::floor(offset0_ / w_[0]));
       next_shift_ = ((shift_k_ + 1) * w_[0] - offset0_) / speed_;
     }
-    t_ref_.assign(n, 0.0);
+    hot_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) hot_[i] = Hot{p_.x[i], 0.0, p_.v[i], p_.radius[i]};
     last_collision_.assign(n, -kNever);
     seg_start_.assign(n, 0.0);
     cell_of_.assign(n, 0);
@@ -139,7 +141,6 @@ class EventDrivenShear {
     next_.assign(n, -1);
     prev_.assign(n, -1);
     head_.assign(static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2], -1);
-    stamp_.assign(head_.size(), 0);
     for (std::size_t i = 0; i < n; ++i) {
       assign_cell_from_position(i);
       insert(i);
@@ -261,23 +262,30 @@ class EventDrivenShear {
   /// Kinetic energy sum m v^2 / 2 in the lab frame (for conservation checks).
   double kinetic_energy() const {
     double e = 0.0;
-    for (std::size_t i = 0; i < p_.size(); ++i) e += 0.5 * p_.mass[i] * p_.v[i].squaredNorm();
+    for (std::size_t i = 0; i < p_.size(); ++i) e += 0.5 * p_.mass[i] * hot_[i].v.squaredNorm();
     return e;
   }
 
  private:
   // ---- time and positions -------------------------------------------------------------------
+  /// Put the box's offset at time t (several calls per event share one fmod).
   void sync_box(double t) {
-    if (box_.sheared()) box_.set_offset_unwrapped(offset0_ + speed_ * t);
+    if (!box_.sheared() || t == synced_time_) return;
+    box_.set_offset_unwrapped(offset0_ + speed_ * t);
+    synced_time_ = t;
   }
-  Vec3 position_at(std::size_t i, double t) const { return p_.x[i] + p_.v[i] * (t - t_ref_[i]); }
+  Vec3 position_at(std::size_t i, double t) const { return hot_[i].x + hot_[i].v * (t - hot_[i].t); }
   void advance_particle(std::size_t i) {
-    p_.x[i] = position_at(i, now_);
-    t_ref_[i] = now_;
+    hot_[i].x = position_at(i, now_);
+    hot_[i].t = now_;
   }
   void synchronise() {
     sync_box(now_);
-    for (std::size_t i = 0; i < p_.size(); ++i) advance_particle(i);
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      advance_particle(i);
+      p_.x[i] = hot_[i].x;
+      p_.v[i] = hot_[i].v;
+    }
   }
 
   // ---- cells --------------------------------------------------------------------------------
@@ -285,7 +293,7 @@ class EventDrivenShear {
   static int wrap_index(int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); }
   void assign_cell_from_position(std::size_t i) {
     for (int d = 0; d < 3; ++d) {
-      int c = static_cast<int>(std::floor((p_.x[i][d] - box_.lo()[d]) / w_[d]));
+      int c = static_cast<int>(std::floor((hot_[i].x[d] - box_.lo()[d]) / w_[d]));
       cc_[i][d] = std::clamp(c, 0, nc_[d] - 1);
     }
     cell_of_[i] = cell_id(cc_[i][0], cc_[i][1], cc_[i][2]);
@@ -323,10 +331,15 @@ class EventDrivenShear {
   /// cell, with the image of each. Returns the count written to out (at most 9 + 9 + 12).
   /// Indices are enumerated unwrapped (xr, zr) in the frame of c's neighbourhood; the cell is
   /// xr mod n and the image n_x = floor(xr / n), which puts the image next to c.
-  int stencil(const std::array<int, 3>& c, StencilCell* out) const {
+  /// With edge_axis >= 0 only the layer at the stencil's edge in direction edge_dir along that
+  /// axis: after a sphere moved by one cell that way (inside one image frame), exactly the cells
+  /// that were not in its old stencil (a row's x range depends only on whether the row is an
+  /// image row, and a move keeps the row types of the rows the two stencils share).
+  int stencil(const std::array<int, 3>& c, StencilCell* out, int edge_axis = -1, int edge_dir = 0) const {
     int m = 0;
     const int k = lees_edwards_k();
     for (int dy = -1; dy <= 1; ++dy) {
+      if (edge_axis == 1 && dy != edge_dir) continue;
       int y = c[1] + dy;
       int img = 0;
       if (y >= nc_[1]) { y -= nc_[1]; img = 1; }
@@ -337,7 +350,12 @@ class EventDrivenShear {
         if (img > 0) { x_lo = c[0] - 2 - k; x_hi = c[0] + 1 - k; }
         else { x_lo = c[0] - 1 + k; x_hi = c[0] + 2 + k; }
       }
-      for (int zr = c[2] - 1; zr <= c[2] + 1; ++zr) {
+      if (edge_axis == 0) {
+        if (edge_dir > 0) x_lo = x_hi; else x_hi = x_lo;
+      }
+      const int z_lo = edge_axis == 2 ? c[2] + edge_dir : c[2] - 1;
+      const int z_hi = edge_axis == 2 ? c[2] + edge_dir : c[2] + 1;
+      for (int zr = z_lo; zr <= z_hi; ++zr) {
         const int nz = floor_div(zr, nc_[2]);
         const int z = zr - nz * nc_[2];
         for (int xr = x_lo; xr <= x_hi; ++xr) {
@@ -356,14 +374,14 @@ class EventDrivenShear {
   // ---- prediction ---------------------------------------------------------------------------
   /// Offer i every collision with the spheres of one cell, from the current time.
   void predict_cell(std::size_t i, const Vec3& xi, const StencilCell& sc) {
-    const double ri = p_.radius[i];
+    const double ri = hot_[i].r;
     for (std::int32_t j = head_[sc.cell]; j >= 0; j = next_[j]) {
       if (static_cast<std::size_t>(j) == i) continue;
       const Vec3 xj = position_at(static_cast<std::size_t>(j), now_);
       const PairImage<3> img = box_.image_shifted(xi, xj, sc.shift);
-      Vec3 dv = p_.v[i] - p_.v[j];
+      Vec3 dv = hot_[i].v - hot_[j].v;
       dv[0] -= img.dvx;
-      const double s = collision_time(img.dr, dv, ri + p_.radius[j]);
+      const double s = collision_time(img.dr, dv, ri + hot_[j].r);
       if (s < kNever) calendar_.offer_collision(i, now_ + s, static_cast<std::size_t>(j));
     }
   }
@@ -371,7 +389,7 @@ class EventDrivenShear {
     double best = kNever;
     int axis = 0, dir = 0;
     for (int d = 0; d < 3; ++d) {
-      const double vd = p_.v[i][d];
+      const double vd = hot_[i].v[d];
       double s = kNever;
       int sd = 0;
       if (vd > 0.0) { s = (face(d, cc_[i][d] + 1) - xi[d]) / vd; sd = 1; }
@@ -399,7 +417,7 @@ class EventDrivenShear {
     sync_box(now_);
     advance_particle(i);
     advance_particle(j);
-    const ImagePair<3> ip = image_pair(box_, p_.x[i], p_.v[i], p_.x[j], p_.v[j]);
+    const ImagePair<3> ip = image_pair(box_, hot_[i].x, hot_[i].v, hot_[j].x, hot_[j].v);
     double e = opt_.restitution;
     if (opt_.tc.t_c > 0.0) {
       e = opt_.tc.restitution(e, now_, last_collision_[i], last_collision_[j]);
@@ -413,8 +431,8 @@ class EventDrivenShear {
         window_.collisional_sum += ip.dr * J.transpose();
         ++window_.collisions;
       }
-      p_.v[i] += J * p_.inv_mass[i];
-      p_.v[j] -= J * p_.inv_mass[j];
+      hot_[i].v += J * p_.inv_mass[i];
+      hot_[j].v -= J * p_.inv_mass[j];
       calendar_.bump(i);
       calendar_.bump(j);
       last_collision_[i] = now_;
@@ -435,44 +453,38 @@ class EventDrivenShear {
     const int c_new = cc_[i][d] + dir;
     remove(i);
     if (c_new >= 0 && c_new < nc_[d]) {
-      const std::array<int, 3> old = cc_[i];
       cc_[i][d] = c_new;
       cell_of_[i] = cell_id(cc_[i][0], cc_[i][1], cc_[i][2]);
       insert(i);
-      predict_new_cells(i, old);
+      predict_new_cells(i, d, dir);
     } else if (d == 1) {
       // A Lees-Edwards face: put the sphere exactly on it (just below lo when leaving through
       // the bottom), so that Box::wrap re-inserts it once, with the offset of this instant.
       sync_box(now_);
-      p_.x[i][1] = dir > 0 ? box_.hi()[1] : std::nextafter(box_.lo()[1], -kNever);
-      box_.wrap(p_.x[i], p_.v[i]);
+      hot_[i].x[1] = dir > 0 ? box_.hi()[1] : std::nextafter(box_.lo()[1], -kNever);
+      box_.wrap(hot_[i].x, hot_[i].v);
       assign_cell_from_position(i);
       insert(i);
       predict_all(i);
     } else {
       // x or z face: a plain periodic shift, the sphere starts at the opposite face.
-      const std::array<int, 3> old = cc_[i];
-      p_.x[i][d] = dir > 0 ? box_.lo()[d] : std::nextafter(box_.hi()[d], -kNever);
+      hot_[i].x[d] = dir > 0 ? box_.lo()[d] : std::nextafter(box_.hi()[d], -kNever);
       cc_[i][d] = dir > 0 ? 0 : nc_[d] - 1;
       cell_of_[i] = cell_id(cc_[i][0], cc_[i][1], cc_[i][2]);
       insert(i);
-      predict_new_cells(i, old);
+      predict_new_cells(i, d, dir);
     }
   }
 
   /// After a crossing inside the same image frame: the old collision entry stays (the course is
-  /// unchanged), the cells new to the stencil are searched, and the next crossing replaces this one.
-  void predict_new_cells(std::size_t i, const std::array<int, 3>& old) {
+  /// unchanged), the layer of cells new to the stencil is searched, and the next crossing
+  /// replaces this one.
+  void predict_new_cells(std::size_t i, int axis, int dir) {
     sync_box(now_);
     const Vec3 xi = position_at(i, now_);
-    StencilCell cells[30];
-    ++epoch_;
-    int m = stencil(old, cells);
-    for (int k = 0; k < m; ++k) stamp_[cells[k].cell] = epoch_;
-    m = stencil(cc_[i], cells);
-    for (int k = 0; k < m; ++k) {
-      if (stamp_[cells[k].cell] != epoch_) predict_cell(i, xi, cells[k]);
-    }
+    StencilCell cells[12];
+    const int m = stencil(cc_[i], cells, axis, dir);
+    for (int k = 0; k < m; ++k) predict_cell(i, xi, cells[k]);
     predict_crossing(i, xi);
     calendar_.update(i);
   }
@@ -521,9 +533,9 @@ class EventDrivenShear {
     seg_start_[i] = now_;
     if (!(D > 0.0)) return;
     const Vec3 x = position_at(i, now_);
-    Vec3 C = p_.v[i];
+    Vec3 C = hot_[i].v;
     C[0] -= box_.streaming_speed(x[1]);
-    const double a = -box_.shear_rate() * p_.v[i][1];
+    const double a = -box_.shear_rate() * hot_[i].v[1];
     Mat3 m = C * C.transpose() * D;
     const double h = 0.5 * a * D * D;
     m(0, 0) += -2.0 * C[0] * h + a * a * D * D * D / 3.0;
@@ -542,16 +554,23 @@ class EventDrivenShear {
   double speed_ = 0.0;         ///< gammadot L_y
   long long shift_k_ = 0;      ///< floor(offset_unwrapped / w_x), advanced by brick shifts
   double next_shift_ = kNever;
+  double synced_time_ = std::numeric_limits<double>::quiet_NaN();
   std::array<int, 3> nc_{};
   Vec3 w_ = Vec3::Ones();
-  std::vector<double> t_ref_;
+  /// What a prediction reads of a partner, in one cache line: the lazy position x at time t, the
+  /// velocity and the radius (p_ holds the rest, and gets x and v back in synchronise()).
+  struct alignas(64) Hot {
+    Vec3 x;
+    double t;
+    Vec3 v;
+    double r;
+  };
+  std::vector<Hot> hot_;
   std::vector<double> last_collision_;
   std::vector<double> seg_start_;
   std::vector<int> cell_of_;
   std::vector<std::array<int, 3>> cc_;
   std::vector<std::int32_t> next_, prev_, head_;
-  std::vector<std::uint32_t> stamp_;
-  std::uint32_t epoch_ = 0;
   double total_mass_ = 0.0;
   bool measuring_ = false;
   StressWindow window_;
