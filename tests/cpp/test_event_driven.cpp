@@ -209,6 +209,8 @@ TEST(EventDrivenElasticGas, EnergyConservedAndCarnahanStarlingPressure) {
       Z.push_back(w.total().trace() / w.kinetic().trace());
     }
     const double rel_energy = std::abs(ed.kinetic_energy() / ke0 - 1.0);
+    const Particles<3>& p = ed.particles();
+    EXPECT_LT(max_relative_overlap(p.x, p.radius, ed.box()), 1e-9);
     const MeanErr z = mean_err(Z);
     const double z_cs = (1.0 + nu + nu * nu - nu * nu * nu) / std::pow(1.0 - nu, 3);
     std::printf("nu %.1f: %llu collisions, |dE/E| = %.2e, Z = %.4f +- %.4f, Carnahan-Starling %.4f\n", nu,
@@ -286,11 +288,19 @@ TEST(EventDrivenShear, SteadyStateAgainstLunAndTheSoftEngine) {
   for (int k = 0; k < 24; ++k) {  // strain 120 in windows of 5
     ed.begin_window();
     ed.advance_to(ed.time() + window);
-    const ShearSample s = ed.sample(ed.end_window(), scales);
+    const StressWindow w = ed.end_window();
+    // the shear work balance: dE = -gammadot V tau p_xy - dissipated, exact but for rounding
+    const double work = -gd * w.volume * w.duration * w.total()(0, 1);
+    EXPECT_NEAR(w.fluct_energy_end - w.fluct_energy_begin, work - w.dissipated, 1e-9 * w.dissipated);
+    const ShearSample s = ed.sample(w, scales);
+    // no pair overlaps (all pairs, through Box's nearest image): no collision was missed
+    const Particles<3>& p = ed.particles();
+    EXPECT_LT(max_relative_overlap(p.x, p.radius, ed.box()), 1e-9);
     Ts.push_back((s.get("T_xx") + s.get("T_yy") + s.get("T_zz")) / 3.0);
     Ss.push_back(-s.get("p_xy"));
     EXPECT_NEAR(s.get("p_xy"), s.get("p_yx"), 1e-12);  // smooth spheres: symmetric
   }
+  EXPECT_GT(ed.counts().brick_shifts, 1000u);
   const MeanErr T = mean_err(Ts), S = mean_err(Ss);
   const auto lun = theory::lun1984_simple_shear(e, nu, theory::RadialDistribution{});
   std::printf("event-driven: T* = %.4f +- %.4f, S = %.4f +- %.4f (%llu collisions)\n", T.mean, T.stderr_, S.mean,
@@ -363,6 +373,35 @@ TEST(EventDrivenTcGuard, CollapseStallsWithoutAndRunsWith) {
 }
 
 // ---- invariants --------------------------------------------------------------------------------
+
+// Dense shear in a box that is not a cube (12 x 8 x 7.3 d: different cell counts in x and y, so
+// the brick shift's cell index wraps at its own period), nu = 0.3, e = 0.8, gammadot = 1: after
+// every unit of strain no pair overlaps (all pairs through Box's nearest image, the ground truth
+// for the cells, stencils and image rows), and each window's shear work balances the
+// fluctuation energy and the dissipation.
+TEST(EventDrivenEngine, NoCollisionMissedInDenseShearAndTheWorkBalances) {
+  Box<3> box(Vec3::Zero(), Vec3(12.0, 8.0, 7.3), {true, true, true});
+  box.set_shear_rate(1.0);
+  box.set_offset_unwrapped(5.5);
+  const int n = static_cast<int>(0.3 * box.volume() / (kPi / 6.0));
+  const std::vector<Vec3> x = random_packing(std::vector<double>(n, 0.5 * 1.001), box, 99);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 0.6);
+  Particles<3> p;
+  for (int i = 0; i < n; ++i) p.add(x[i], Vec3(normal(rng), normal(rng), normal(rng)) + box.streaming_velocity(x[i]), 0.5, kPi / 6.0);
+  EventDrivenShear ed(std::move(p), box, {0.8, {}});
+  for (int k = 0; k < 15; ++k) {
+    ed.begin_window();
+    ed.advance_to(ed.time() + 1.0);
+    const StressWindow w = ed.end_window();
+    const double work = -w.volume * w.duration * w.total()(0, 1);
+    EXPECT_NEAR(w.fluct_energy_end - w.fluct_energy_begin, work - w.dissipated, 1e-9 * w.dissipated);
+    const Particles<3>& q = ed.particles();
+    ASSERT_LT(max_relative_overlap(q.x, q.radius, ed.box()), 1e-9) << "strain " << ed.time();
+  }
+  EXPECT_GT(ed.counts().collisions, 20000u);
+  EXPECT_GT(ed.counts().brick_shifts, 100u);
+}
 
 // A bad configuration is refused with a message naming what is wrong.
 TEST(EventDrivenEngine, RefusesWhatItCannotRun) {

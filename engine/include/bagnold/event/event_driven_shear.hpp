@@ -65,6 +65,9 @@ struct StressWindow {
   Mat3 kinetic_integral = Mat3::Zero();   ///< int sum m C C dt
   Mat3 collisional_sum = Mat3::Zero();    ///< sum r_ij J_ij
   std::uint64_t collisions = 0;
+  double dissipated = 0.0;         ///< kinetic energy lost in the window's collisions
+  double fluct_energy_begin = 0.0; ///< sum m C^2 / 2 at the window's start
+  double fluct_energy_end = 0.0;   ///< and at its end
 
   Mat3 kinetic() const { return kinetic_integral / (volume * duration); }
   Mat3 collisional() const { return collisional_sum / (volume * duration); }
@@ -215,6 +218,7 @@ class EventDrivenShear {
     window_.volume = box_.volume();
     window_.mass = total_mass_;
     std::fill(seg_start_.begin(), seg_start_.end(), now_);
+    window_.fluct_energy_begin = fluctuation_energy();
     measuring_ = true;
   }
 
@@ -222,6 +226,7 @@ class EventDrivenShear {
   StressWindow end_window() {
     for (std::size_t i = 0; i < p_.size(); ++i) flush_kinetic(i);
     window_.duration = now_ - window_.t_begin;
+    window_.fluct_energy_end = fluctuation_energy();
     measuring_ = false;
     return window_;
   }
@@ -257,6 +262,21 @@ class EventDrivenShear {
     v[k++] = box_.offset();
     v[k++] = now_;
     return out;
+  }
+
+  /// Fluctuation energy sum m C^2 / 2, C = v - u(y), at the current time. Over a window it obeys
+  ///   E(t1) - E(t0) = -gammadot V tau p_xy - dissipated
+  /// exactly (free flight: dC_x/dt = -gammadot C_y; a collision through an image adds
+  /// -gammadot r_y J_x besides its loss): the shear work done on the cell, a check on the stress.
+  double fluctuation_energy() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const Vec3 x = position_at(i, now_);
+      Vec3 C = hot_[i].v;
+      C[0] -= box_.streaming_speed(x[1]);
+      e += 0.5 * p_.mass[i] * C.squaredNorm();
+    }
+    return e;
   }
 
   /// Kinetic energy sum m v^2 / 2 in the lab frame (for conservation checks).
@@ -430,6 +450,9 @@ class EventDrivenShear {
         flush_kinetic(j);
         window_.collisional_sum += ip.dr * J.transpose();
         ++window_.collisions;
+        const double gn = ip.dv.dot(ip.dr) / ip.dr.norm();
+        const double m_eff = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
+        window_.dissipated += 0.5 * (1.0 - e * e) * m_eff * gn * gn;
       }
       hot_[i].v += J * p_.inv_mass[i];
       hot_[j].v -= J * p_.inv_mass[j];
