@@ -301,6 +301,7 @@ TEST(EventDrivenShear, SteadyStateAgainstLunAndTheSoftEngine) {
     EXPECT_NEAR(s.get("p_xy"), s.get("p_yx"), 1e-12);  // smooth spheres: symmetric
   }
   EXPECT_GT(ed.counts().brick_shifts, 1000u);
+  EXPECT_EQ(ed.counts().off_contact, 0u);
   const MeanErr T = mean_err(Ts), S = mean_err(Ss);
   const auto lun = theory::lun1984_simple_shear(e, nu, theory::RadialDistribution{});
   std::printf("event-driven: T* = %.4f +- %.4f, S = %.4f +- %.4f (%llu collisions)\n", T.mean, T.stderr_, S.mean,
@@ -374,39 +375,51 @@ TEST(EventDrivenTcGuard, CollapseStallsWithoutAndRunsWith) {
 
 // ---- invariants --------------------------------------------------------------------------------
 
-// Dense shear in a box that is not a cube (12 x 8 x 7.3 d: different cell counts in x and y, so
-// the brick shift's cell index wraps at its own period), nu = 0.3, e = 0.8, gammadot = 1: after
-// every unit of strain no pair overlaps (all pairs through Box's nearest image, the ground truth
-// for the cells, stencils and image rows), and each window's shear work balances the
-// fluctuation energy and the dissipation.
+// Dense shear, gammadot = 1, e = 0.8: (1) nu = 0.3 in a box that is not a cube (12 x 8 x 7.3 d:
+// different cell counts in x and y, so the brick shift's cell index wraps at its own period);
+// (2) the fig2 scene's 125 spheres at nu = 0.55, a cube of 4.92 d: 4 cells per side, the fewest
+// allowed, where a cell comes back into the image stencil with another image after a brick
+// shift. After every unit of strain no pair overlaps (all pairs through Box's nearest image,
+// the ground truth for the cells, stencils and image rows), each window's shear work balances
+// the fluctuation energy and the dissipation, and every collision happened at contact.
 TEST(EventDrivenEngine, NoCollisionMissedInDenseShearAndTheWorkBalances) {
-  Box<3> box(Vec3::Zero(), Vec3(12.0, 8.0, 7.3), {true, true, true});
-  box.set_shear_rate(1.0);
-  box.set_offset_unwrapped(5.5);
-  const int n = static_cast<int>(0.3 * box.volume() / (kPi / 6.0));
-  const std::vector<Vec3> x = random_packing(std::vector<double>(n, 0.5 * 1.001), box, 99);
-  std::mt19937_64 rng(3);
-  std::normal_distribution<double> normal(0.0, 0.6);
-  Particles<3> p;
-  for (int i = 0; i < n; ++i) p.add(x[i], Vec3(normal(rng), normal(rng), normal(rng)) + box.streaming_velocity(x[i]), 0.5, kPi / 6.0);
-  EventDrivenShear ed(std::move(p), box, {0.8, {}});
-  for (int k = 0; k < 15; ++k) {
-    ed.begin_window();
-    ed.advance_to(ed.time() + 1.0);
-    const StressWindow w = ed.end_window();
-    const double work = -w.volume * w.duration * w.total()(0, 1);
-    EXPECT_NEAR(w.fluct_energy_end - w.fluct_energy_begin, work - w.dissipated, 1e-9 * w.dissipated);
-    const Particles<3>& q = ed.particles();
-    ASSERT_LT(max_relative_overlap(q.x, q.radius, ed.box()), 1e-9) << "strain " << ed.time();
+  struct Case {
+    Vec3 L;
+    double nu;
+  };
+  for (const Case& c : {Case{Vec3(12.0, 8.0, 7.3), 0.3}, Case{Vec3::Constant(std::cbrt(125 * kPi / 6.0 / 0.55)), 0.55}}) {
+    Box<3> box(Vec3::Zero(), c.L, {true, true, true});
+    box.set_shear_rate(1.0);
+    box.set_offset_unwrapped(5.5);
+    const int n = static_cast<int>(std::lround(c.nu * box.volume() / (kPi / 6.0)));
+    const std::vector<Vec3> x = random_packing(std::vector<double>(n, 0.5 * 1.001), box, 99);
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> normal(0.0, 0.6);
+    Particles<3> p;
+    for (int i = 0; i < n; ++i) p.add(x[i], Vec3(normal(rng), normal(rng), normal(rng)) + box.streaming_velocity(x[i]), 0.5, kPi / 6.0);
+    EventDrivenShear ed(std::move(p), box, {0.8, {}});
+    for (int k = 0; k < 15; ++k) {
+      ed.begin_window();
+      ed.advance_to(ed.time() + 1.0);
+      const StressWindow w = ed.end_window();
+      const double work = -w.volume * w.duration * w.total()(0, 1);
+      EXPECT_NEAR(w.fluct_energy_end - w.fluct_energy_begin, work - w.dissipated, 1e-9 * w.dissipated);
+      const Particles<3>& q = ed.particles();
+      ASSERT_LT(max_relative_overlap(q.x, q.radius, ed.box()), 1e-9) << "nu " << c.nu << ", strain " << ed.time();
+    }
+    std::printf("nu %.2f, N %d, cells %d x %d x %d: %llu collisions, %llu brick shifts\n", c.nu, n, ed.cells()[0],
+                ed.cells()[1], ed.cells()[2], static_cast<unsigned long long>(ed.counts().collisions),
+                static_cast<unsigned long long>(ed.counts().brick_shifts));
+    EXPECT_GT(ed.counts().collisions, 20000u);
+    EXPECT_GT(ed.counts().brick_shifts, 50u);
+    EXPECT_EQ(ed.counts().off_contact, 0u);
   }
-  EXPECT_GT(ed.counts().collisions, 20000u);
-  EXPECT_GT(ed.counts().brick_shifts, 100u);
 }
 
 // A bad configuration is refused with a message naming what is wrong.
 TEST(EventDrivenEngine, RefusesWhatItCannotRun) {
   const Vec3 v = Vec3::Zero();
-  EXPECT_THROW(EventDrivenShear(two(Vec3(1, 1, 1), v, Vec3(3, 3, 3), v), cube(4.0), {0.8, {}}), std::invalid_argument);
+  EXPECT_THROW(EventDrivenShear(two(Vec3(1, 1, 1), v, Vec3(3, 3, 3), v), cube(3.9), {0.8, {}}), std::invalid_argument);
   EXPECT_THROW(EventDrivenShear(two(Vec3(1, 1, 1), v, Vec3(3, 3, 3), v), cube(6.0), {1.5, {}}), std::invalid_argument);
   EXPECT_THROW(EventDrivenShear(two(Vec3(1, 1, 1), v, Vec3(3, 7, 3), v), cube(6.0), {0.8, {}}), std::invalid_argument);
 }

@@ -15,15 +15,17 @@
 //                  column of image cells (a global event, kept apart from the calendar).
 // The calendar (event_calendar.hpp) holds one entry per sphere, invalidated by event counters.
 //
-// Cells have a width of at least the largest contact distance r_i + r_j and there are at least
-// 5 per side, so a pair that can touch before either leaves its cell sits in neighbouring cells,
-// the nearest image of such a pair is the one the cells name (each stencil cell carries its
-// image as a Box PairShift, so a prediction is Box::image_shifted without any rounding), and no
-// cell appears twice in a stencil. A cell's stencil is its 3x3x3 block, except across a Lees-Edwards face: there the
-// image row is displaced by the offset, and 4 cells in x (for offsets between k w and (k+1) w)
-// cover every sphere within a cell width of the row. After a crossing a sphere predicts only
-// against the layer of cells that was not in its old stencil; after a collision, and after a
-// Lees-Edwards re-insertion (a new image frame), against all.
+// Cells have a width of at least the largest contact distance r_i + r_j, so a pair that can
+// touch before either leaves its cell sits in neighbouring cells. A cell's stencil is its 3x3x3
+// block, except across a Lees-Edwards face: there the image row is displaced by the offset, and
+// 4 cells in x (for offsets between k w and (k+1) w) cover every sphere within a cell width of
+// the row. Each stencil cell carries its image as a Box PairShift, so a prediction is
+// Box::image_shifted without any rounding. With at least 4 cells per side no cell appears twice
+// in a stencil (a cell can come back with another image after a brick shift: it is then a new
+// neighbour), and a touching pair (|dr| = r_i + r_j < L/2) is seen through its nearest image.
+// After a crossing a sphere predicts only against the layer of cells that was not in its old
+// stencil; after a collision, and after a Lees-Edwards re-insertion (a new image frame), against
+// all.
 //
 // Stress (momentum flux, positive in compression, Walton's p_ij, as in run/shear_observables.hpp)
 // averaged over a measurement window [t0, t1] of length tau:
@@ -92,6 +94,7 @@ struct EventCounts {
   std::uint64_t stale = 0;           ///< invalidated entries that came due
   std::uint64_t brick_shifts = 0;
   std::uint64_t grazing = 0;         ///< due collisions found separating (rounding): no impulse
+  std::uint64_t off_contact = 0;     ///< due collisions whose |dr| missed r_i + r_j by > 1e-9 (a bug)
 };
 
 class EventDrivenShear {
@@ -115,8 +118,8 @@ class EventDrivenShear {
     for (int d = 0; d < 3; ++d) {
       if (!box_.periodic(d)) throw std::invalid_argument("event-driven engine: every side must be periodic (no walls yet)");
       nc_[d] = static_cast<int>(std::floor(box_.length()[d] / sigma_max));
-      if (nc_[d] < 5) {
-        throw std::invalid_argument("event-driven engine: each box side must hold at least 5 sphere diameters (side " +
+      if (nc_[d] < 4) {
+        throw std::invalid_argument("event-driven engine: each box side must hold at least 4 sphere diameters (side " +
                                     std::to_string(d) + " is " + std::to_string(box_.length()[d]) + ")");
       }
       w_[d] = box_.length()[d] / nc_[d];
@@ -438,6 +441,8 @@ class EventDrivenShear {
     advance_particle(i);
     advance_particle(j);
     const ImagePair<3> ip = image_pair(box_, hot_[i].x, hot_[i].v, hot_[j].x, hot_[j].v);
+    const double sigma = hot_[i].r + hot_[j].r;
+    if (std::abs(ip.dr.norm() - sigma) > 1e-9 * sigma) ++counts_.off_contact;
     double e = opt_.restitution;
     if (opt_.tc.t_c > 0.0) {
       e = opt_.tc.restitution(e, now_, last_collision_[i], last_collision_[j]);
