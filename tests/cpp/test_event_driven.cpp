@@ -416,6 +416,22 @@ TEST(EventDrivenEngine, NoCollisionMissedInDenseShearAndTheWorkBalances) {
   }
 }
 
+// The calendar against the brute-force reference before every single event: 125 spheres at
+// nu = 0.3 (5 cells per side) sheared to strain 3, through three wraps of the Lees-Edwards offset.
+// (A bug at the wrap, fmod putting the offset at L_x - eps while the brick-shift count said 0, so
+// that stencil images through the face were a whole L_x off, was caught by the nu = 0.1 shear
+// test's off-contact count: one collision processed at |dr| = 0.57 d among 2e5. This check did
+// not hit it when the fix was undone: it needs a pair predicted within 1/n strain of a wrap
+// whose fmod rounds down.)
+TEST(EventDrivenEngine, NoPairTouchesBeforeTheNextEventAllPairsReference) {
+  Gas g = make_gas(125, 0.3, 0.5, 1.0, 21);
+  EventDrivenShear ed(std::move(g.p), g.box, {0.8, {}});
+  ed.set_validation(true);
+  EXPECT_NO_THROW(ed.advance_to(3.0));
+  EXPECT_GT(ed.counts().collisions, 1000u);
+  EXPECT_EQ(ed.counts().off_contact, 0u);
+}
+
 // A bad configuration is refused with a message naming what is wrong.
 TEST(EventDrivenEngine, RefusesWhatItCannotRun) {
   const Vec3 v = Vec3::Zero();

@@ -39,6 +39,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -94,7 +95,7 @@ struct EventCounts {
   std::uint64_t stale = 0;           ///< invalidated entries that came due
   std::uint64_t brick_shifts = 0;
   std::uint64_t grazing = 0;         ///< due collisions found separating (rounding): no impulse
-  std::uint64_t off_contact = 0;     ///< due collisions whose |dr| missed r_i + r_j by > 1e-9 (a bug)
+  std::uint64_t off_contact = 0;     ///< due collisions whose |dr| missed r_i + r_j by > 1e-9: a missed collision (a bug)
 };
 
 class EventDrivenShear {
@@ -192,6 +193,7 @@ class EventDrivenShear {
         out.status = AdvanceStatus::kStalled;
         break;
       }
+      if (validate_) validate_next_event(tn);
       now_ = tn;
       if (next_shift_ <= tc) {
         brick_shift();
@@ -213,6 +215,10 @@ class EventDrivenShear {
     out.collisions = counts_.collisions - start;
     return out;
   }
+
+  /// Test the calendar against all pairs before every event (O(N^2) each: tests only). A pair
+  /// that would touch before the next event is a missed collision: std::logic_error names it.
+  void set_validation(bool on) { validate_ = on; }
 
   /// Start a measurement window at the current time.
   void begin_window() {
@@ -290,6 +296,24 @@ class EventDrivenShear {
   }
 
  private:
+  /// The reference the cells must agree with: every pair through Box's nearest image, by brute
+  /// force (image_pair rounds, the stencils do not).
+  void validate_next_event(double t_next) {
+    sync_box(now_);
+    for (std::size_t a = 0; a < hot_.size(); ++a) {
+      const Vec3 xa = position_at(a, now_);
+      for (std::size_t b = a + 1; b < hot_.size(); ++b) {
+        const ImagePair<3> ip = image_pair(box_, xa, hot_[a].v, position_at(b, now_), hot_[b].v);
+        const double s = collision_time(ip.dr, ip.dv, hot_[a].r + hot_[b].r);
+        if (now_ + s < t_next - 1e-12 * (1.0 + std::abs(t_next))) {
+          throw std::logic_error("event-driven engine: missed collision of " + std::to_string(a) + " and " +
+                                 std::to_string(b) + " due at " + std::to_string(now_ + s) + ", next event at " +
+                                 std::to_string(t_next));
+        }
+      }
+    }
+  }
+
   // ---- time and positions -------------------------------------------------------------------
   /// Put the box's offset at time t (several calls per event share one fmod).
   void sync_box(double t) {
@@ -346,8 +370,18 @@ class EventDrivenShear {
     PairShift<3> shift;
   };
   static int floor_div(int a, int n) { return a >= 0 ? a / n : -((-a + n - 1) / n); }
+  /// The brick shift k (offset ~ k w_x) of the image row, in the wrap of the box's offset: the
+  /// offset is fmod(unwrapped, L_x), which at a multiple of L_x can round to L_x - eps while the
+  /// event count says k = 0 (or to eps while it says n - 1). A stencil cell's image n_x is
+  /// counted from k, so k is taken as the representative closest to offset / w_x (-1..n), or
+  /// every image through a Lees-Edwards face would be a whole L_x off around the wrap.
   int lees_edwards_k() const {
-    return box_.sheared() ? static_cast<int>(((shift_k_ % nc_[0]) + nc_[0]) % nc_[0]) : 0;
+    if (!box_.sheared()) return 0;
+    int k = static_cast<int>(((shift_k_ % nc_[0]) + nc_[0]) % nc_[0]);
+    const double gap = k * w_[0] - box_.offset();
+    if (gap > 0.5 * box_.length()[0]) k -= nc_[0];
+    if (gap < -0.5 * box_.length()[0]) k += nc_[0];
+    return k;
   }
 
   /// The stencil of cell c: the cells whose spheres can touch one in c before either leaves its
@@ -442,7 +476,10 @@ class EventDrivenShear {
     advance_particle(j);
     const ImagePair<3> ip = image_pair(box_, hot_[i].x, hot_[i].v, hot_[j].x, hot_[j].v);
     const double sigma = hot_[i].r + hot_[j].r;
-    if (std::abs(ip.dr.norm() - sigma) > 1e-9 * sigma) ++counts_.off_contact;
+    if (std::abs(ip.dr.norm() - sigma) > 1e-9 * sigma) {
+      ++counts_.off_contact;
+      std::fprintf(stderr, "off contact: t %.17g i %zu j %zu |dr| %.17g sigma %.17g dr %g %g %g dv %g %g %g cells %d %d\n", now_, i, j, ip.dr.norm(), sigma, ip.dr[0], ip.dr[1], ip.dr[2], ip.dv[0], ip.dv[1], ip.dv[2], cell_of_[i], cell_of_[j]);
+    }
     double e = opt_.restitution;
     if (opt_.tc.t_c > 0.0) {
       e = opt_.tc.restitution(e, now_, last_collision_[i], last_collision_[j]);
@@ -601,6 +638,7 @@ class EventDrivenShear {
   std::vector<std::int32_t> next_, prev_, head_;
   double total_mass_ = 0.0;
   bool measuring_ = false;
+  bool validate_ = false;
   StressWindow window_;
 };
 
