@@ -39,7 +39,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -476,10 +475,8 @@ class EventDrivenShear {
     advance_particle(j);
     const ImagePair<3> ip = image_pair(box_, hot_[i].x, hot_[i].v, hot_[j].x, hot_[j].v);
     const double sigma = hot_[i].r + hot_[j].r;
-    if (std::abs(ip.dr.norm() - sigma) > 1e-9 * sigma) {
-      ++counts_.off_contact;
-      std::fprintf(stderr, "off contact: t %.17g i %zu j %zu |dr| %.17g sigma %.17g dr %g %g %g dv %g %g %g cells %d %d\n", now_, i, j, ip.dr.norm(), sigma, ip.dr[0], ip.dr[1], ip.dr[2], ip.dv[0], ip.dv[1], ip.dv[2], cell_of_[i], cell_of_[j]);
-    }
+    // a due collision must find the pair at contact; anything else is a collision the cells missed
+    if (std::abs(ip.dr.norm() - sigma) > 1e-9 * sigma) ++counts_.off_contact;
     double e = opt_.restitution;
     if (opt_.tc.t_c > 0.0) {
       e = opt_.tc.restitution(e, now_, last_collision_[i], last_collision_[j]);
