@@ -59,3 +59,13 @@ def test_gravity_pile_settles_on_its_base(bagnold_exe, tmp_path):
     # a hollow of the square base, 0.5 + sqrt(1 - 0.5) d, less the overlap allowance
     assert x[free, 1].min() > 0.5 + np.sqrt(0.5) - 0.01
     assert np.all(r == 0.5)
+
+
+def test_a_wall_of_another_material_gives_its_own_restitution(bagnold_exe, tmp_path):
+    s, _ = run(bagnold_exe, tmp_path, EXAMPLES / "sphere_on_a_wall_of_another_material.toml")
+    v = s["final_particles"][0]["velocity"]
+    # the floor's e = 0.6, not the spheres' 0.9; at t_c/200 the restitution error is below 0.5 %
+    # for e >= 0.3 (ARCHITECTURE.md, measured in tests/cpp/test_simulation.cpp; 0.14 % here)
+    assert v[1] == pytest.approx(0.6, rel=5e-3)
+    assert v[0] == 0.0 and v[2] == 0.0
+    assert s["walls"][0]["laws"].count("e=0.6") == 1
