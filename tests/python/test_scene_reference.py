@@ -165,6 +165,11 @@ PROBES = [
     ("measure.transient_strain", "sheared", 0.001, {}),
     ("measure.transient_time", "periodic", 0.001, {}),
     ("measure.transient_time", "explicit", 1.0e-6, {}),
+    ("measure.profile", "explicit", {"width": 0.2}, {}),
+    ("measure.profile.width", "explicit", 0.3, {}),
+    ("measure.profile.cutoff", "explicit", 0.9, {}),
+    ("measure.profile.spacing", "explicit", 0.02, {}),
+    ("measure.profile.batches", "explicit", 2, {}),
 ]
 
 

@@ -155,6 +155,7 @@ class ContactForces {
     }
     ensure_buffers(n, threads, nl.n_active());
     std::vector<ContactTally<D>> tallies(Measure ? threads : 0);
+    for (auto& tl : tallies) tl.keep_contacts = tally && tally->keep_contacts;
     ThreadTeam& team = thread_team(threads);
     const auto job = [&](int t) {
       // Pairs in equal contiguous blocks (not rows: in a half list of randomly ordered slots the
@@ -336,6 +337,9 @@ class ContactForces {
       ++tally->contacts;
       tally->overlap_sum += c.overlap;
       tally->record_overlap(c.overlap, c.overlap / reach, i, j);
+      if (tally->keep_contacts) {
+        tally->keep_pair(p.x[i], img.dr, p.radius[i], c.overlap, p.fixed[i], p.fixed[j], force);
+      }
     }
   }
 

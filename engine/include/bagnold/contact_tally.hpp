@@ -31,6 +31,16 @@ struct WallLoad {
   }
 };
 
+/// One contact as a depth profile sees it (measure/depth_profile.hpp): it acts over the segment
+/// from y_i (a free particle's centre) to y_other (its free partner's centre, or the contact
+/// point on a wall or a fixed particle: MercuryDPM's "Stress1"), with branch r = x_i - x_other
+/// and f the force on i.
+template <int D>
+struct KeptContact {
+  double y_i, y_other;
+  Vec<D> r, f;
+};
+
 template <int D>
 struct ContactTally {
   Eigen::Matrix<double, D, D> contact_stress_sum = Eigen::Matrix<double, D, D>::Zero();
@@ -42,6 +52,8 @@ struct ContactTally {
   std::size_t worst_i = 0;        ///< slots of the pair with the largest overlap ratio
   std::size_t worst_j = 0;        ///< (== worst_i for a wall contact)
   std::vector<WallLoad<D>> wall_loads;  ///< per wall (sized by the wall pass)
+  bool keep_contacts = false;             ///< fill `contacts_kept` (a depth profile asked for them)
+  std::vector<KeptContact<D>> contacts_kept;
 
   void merge(const ContactTally& o) {
     contact_stress_sum += o.contact_stress_sum;
@@ -56,6 +68,24 @@ struct ContactTally {
     }
     if (wall_loads.size() < o.wall_loads.size()) wall_loads.resize(o.wall_loads.size());
     for (std::size_t w = 0; w < o.wall_loads.size(); ++w) wall_loads[w].add(o.wall_loads[w]);
+    contacts_kept.insert(contacts_kept.end(), o.contacts_kept.begin(), o.contacts_kept.end());
+  }
+
+  /// A particle-particle contact at the middle of its overlap (as the torques take it): x_i
+  /// minus (r_i - overlap/2) along the unit normal n from j to i.
+  void keep_pair(const Vec<D>& x_i, const Vec<D>& dr, double r_i, double overlap, bool i_fixed, bool j_fixed,
+                 const Vec<D>& force_on_i) {
+    if (!i_fixed && !j_fixed) {
+      contacts_kept.push_back({x_i[1], x_i[1] - dr[1], dr, force_on_i});
+      return;
+    }
+    const Vec<D> point = x_i - (r_i - 0.5 * overlap) / dr.norm() * dr;
+    if (!i_fixed) {
+      contacts_kept.push_back({x_i[1], point[1], x_i - point, force_on_i});
+    } else {
+      const Vec<D> x_j = x_i - dr;  // the image of j the pair uses
+      contacts_kept.push_back({x_j[1], point[1], x_j - point, -force_on_i});
+    }
   }
 
   void record_overlap(double overlap, double ratio, std::size_t i, std::size_t j) {

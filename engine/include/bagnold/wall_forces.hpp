@@ -214,6 +214,7 @@ class WallForces {
       ++tally->wall_contacts;
       tally->record_overlap(c.overlap, c.overlap / (2 * p.radius[i]), i, i);
       tally->contact_stress_sum += (p.x[i] - c.point) * force.transpose();
+      if (tally->keep_contacts) tally->contacts_kept.push_back({p.x[i][1], c.point[1], p.x[i] - c.point, force});
       load->force -= force;
       load->torque -= cross<D>(c.lever, force);
       ++load->contacts;

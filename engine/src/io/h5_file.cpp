@@ -139,14 +139,16 @@ hid_t H5File::open_or_create_object(const std::string& object_path) {
 namespace {
 
 // Creates attribute `name` on `obj` (replacing an existing one) and writes one value.
+// `count` 0: a scalar attribute; otherwise a one-dimensional one of `count` values.
 void write_scalar_attribute(hid_t obj, const std::string& object_path, const std::string& name,
                             hid_t file_type, hid_t mem_type, const void* value,
-                            const std::string& file) {
+                            const std::string& file, hsize_t count = 0) {
   const std::string where = object_path + "@" + name;
   const htri_t present = H5Aexists(obj, name.c_str());
   if (present < 0) fail("check attribute", where, file);
   if (present > 0 && H5Adelete(obj, name.c_str()) < 0) fail("replace attribute", where, file);
-  const Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace for", where, file);
+  const Handle space(count == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &count, nullptr), H5Sclose,
+                     "create dataspace for", where, file);
   const Handle attr(H5Acreate2(obj, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
                     H5Aclose, "create attribute", where, file);
   if (H5Awrite(attr.get(), mem_type, value) < 0) fail("write attribute", where, file);
@@ -174,6 +176,14 @@ void H5File::write_double_attribute(const std::string& object_path, const std::s
   const Handle obj(open_or_create_object(object_path), H5Oclose);
   write_scalar_attribute(obj.get(), object_path, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value,
                          filename_);
+}
+
+void H5File::write_doubles_attribute(const std::string& object_path, const std::string& name,
+                                     std::span<const double> values) {
+  if (values.empty()) throw H5Error(fmt::format("HDF5: attribute '{}@{}' needs at least one value", object_path, name));
+  const Handle obj(open_or_create_object(object_path), H5Oclose);
+  write_scalar_attribute(obj.get(), object_path, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), filename_,
+                         values.size());
 }
 
 namespace {

@@ -19,6 +19,7 @@
 #include "bagnold/simulation.hpp"
 #include "bagnold/version.hpp"
 #include "checkpoint_io.hpp"
+#include "depth_profiles.hpp"
 #include "initial_state.hpp"
 #include "laws_from_scene.hpp"
 #include "run_plan.hpp"
@@ -98,7 +99,13 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   wall_samples.walls = walls.size();
   samples.reserve(static_cast<std::size_t>(total_steps / sc.sample_every + 1));
   RunCounters before;  // counted up to the checkpoint a restarted run continues from
+  std::optional<DepthProfiles> profiles;
+  if (sc.profile.enabled) profiles.emplace(sc, st.box, plan.steady_samples);
   if (!opt.restart.empty()) {
+    if (profiles) {
+      throw SceneError("--restart: a run with [measure.profile] cannot be restarted yet (its checkpoints do not "
+                       "carry the profile sums); run it whole");
+    }
     RunCheckpoint cp;
     try {
       cp = read_run_checkpoint(opt.restart);
@@ -200,6 +207,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
       const bool save = checkpointing && s % sc.checkpoint_every == 0;
       if (sample || save || s % sc.check_every == 0 || s == total_steps) {
         ContactTally<3> tally;
+        tally.keep_contacts = profiles && sample;
         sim.step(&tally);
         const double t_check = opt.timing ? StepTiming::now() : 0.0;
         HealthVerdict verdict = health.check(sim, tally);
@@ -223,6 +231,10 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
         }
         if (sample) {
           samples.push_back(ShearSample::measure(sim.particles(), sim.box(), tally, sim.time(), scales, sim.threads()));
+          // the steady window as steady_state() takes it: samples at or after the transient
+          if (profiles && samples.back().get(sc.sheared() ? "strain" : "time") >= sc.transient) {
+            profiles->add(sim.particles(), tally, sim.time());
+          }
           if (series) series->append(samples.back().values);
           if (!walls.empty()) {
             wall_samples.append(sim.time(), tally);
@@ -333,6 +345,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
   nlohmann::json sj = nlohmann::json::object();
   for (const auto& [name, v] : steady.values) sj[name] = to_json(v);
   js["steady"] = sj;
+  if (profiles) js["profiles"] = profiles->summary();
   if (!walls.empty()) {
     std::vector<std::string> wall_laws;
     for (const auto& w : laws.walls) wall_laws.push_back(w.description);
@@ -347,6 +360,7 @@ RunResult run_loop(const SceneConfig& sc, const RunOptions& opt, InitialState st
       wall_series.reset();
     }
     write_final_state(*h5, final_p, final_time, final_offset, final_step);
+    if (profiles) profiles->write(*h5);
     if (stop) {
       write_checkpoint_group(*h5, "/last_good", {last_good, samples, sc.resolved_toml, wall_samples.rows, counters()});
       h5->write_string_attribute("/failure", "kind", to_string(stop->stop));

@@ -405,6 +405,22 @@ SceneConfig parse_scene(const std::string& toml_text, const std::vector<std::str
   StrictTable meas = top.table("measure", false);
   c.sample_every = meas.integer_in("every", 1, 1'000'000'000, 20);
   c.transient = meas.number_in(c.sheared() ? "transient_strain" : "transient_time", 0.0, kInf, 0.0);
+  if (meas.has("profile")) {
+    // profiles along y need a base at the bottom of y: the explicit box with y open (contacts
+    // across a periodic y face would leave the grid)
+    if (!c.explicit_particles() || c.periodic[1]) {
+      throw SceneError("scene table [measure.profile]: depth profiles need box.boundary = \"explicit\" with y not "
+                       "periodic (box.periodic = [.., false, ..]): y is the depth, normal to a base");
+    }
+    StrictTable prof = meas.table("profile", false);
+    ProfileSpec& ps = c.profile;
+    ps.enabled = true;
+    ps.width = prof.number_in("width", 0.0, kInf, 0.2, true, true);
+    ps.cutoff = prof.number_in("cutoff", ps.width, kInf, 5.0 * ps.width, false, true);
+    ps.spacing = prof.number_in("spacing", 0.0, kInf, 0.25 * ps.width, true, true);
+    ps.batches = prof.integer_in("batches", 2, 1000, 20);
+    prof.reject_unknown();
+  }
   meas.reject_unknown({{"transient_time", "a sheared scene gives its transient as measure.transient_strain"},
                        {"transient_strain", "needs a shear rate (box.boundary = \"lees_edwards\"); this scene "
                                             "gives measure.transient_time"}});

@@ -52,6 +52,9 @@ class H5File {
                               const std::string& value);
   void write_double_attribute(const std::string& object_path, const std::string& name,
                               double value);
+  /// A one-dimensional array attribute (e.g. a profile's time window [start, end]).
+  void write_doubles_attribute(const std::string& object_path, const std::string& name,
+                               std::span<const double> values);
 
   /// Writes a new dataset (an existing one is an error). `dims` gives the shape (row-major);
   /// its product must equal data.size(). Empty `dims` means one-dimensional of data.size().

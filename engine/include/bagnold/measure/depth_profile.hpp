@@ -83,7 +83,19 @@ class DepthProfileAccumulator {
     }
   }
 
-  /// The fields, per base area `area` (L_x L_z).
+  /// Add another accumulator's sums (same grid and kernel): snapshots summed for a time average.
+  void add(const DepthProfileAccumulator& o) {
+    for (std::size_t k = 0; k < grid_.n; ++k) {
+      mass_[k] += o.mass_[k];
+      volume_[k] += o.volume_[k];
+      momentum_[k] += o.momentum_[k];
+      mvv_[k] += o.mvv_[k];
+      contact_[k] += o.contact_[k];
+    }
+  }
+
+  /// The fields, per base area `area` (L_x L_z); for a time average of n snapshots summed into
+  /// this accumulator, pass n L_x L_z (then u = <j>/<rho>, and the kinetic stress is about it).
   DepthProfile finish(double area) const {
     DepthProfile out;
     const std::size_t n = grid_.n;

@@ -60,6 +60,16 @@ struct ContactSpec {
   double tangential_stiffness_ratio = 2.0 / 7.0;  ///< kt / kn (spring with linear-type laws)
 };
 
+/// [measure.profile]: coarse-grained depth profiles along y (measure/depth_profile.hpp), lengths
+/// in units of the reference diameter d.
+struct ProfileSpec {
+  bool enabled = false;
+  double width = 0.2;     ///< Gaussian kernel width w (Weinhart et al. 2012 use 0.2 d)
+  double cutoff = 1.0;    ///< kernel cutoff (default 5 w)
+  double spacing = 0.05;  ///< grid spacing (default w / 4)
+  std::int64_t batches = 20;  ///< batch means for the per-bin standard errors
+};
+
 struct SceneConfig {
   std::string name;
   int dimension = 3;
@@ -98,6 +108,7 @@ struct SceneConfig {
 
   std::int64_t sample_every = 20;
   double transient = 0.0;              ///< in strain (sheared) or time units: discarded samples
+  ProfileSpec profile;
   std::int64_t checkpoint_every = 0;   ///< steps between checkpoints (0: none)
 
   std::string resolved_toml;           ///< the scene as run, after --set overrides
