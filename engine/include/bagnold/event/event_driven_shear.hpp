@@ -250,26 +250,16 @@ class EventDrivenShear {
     for (std::size_t i = 0; i < p_.size(); ++i) {
       momentum += p_.mass[i] * (p_.v[i] - box_.streaming_velocity(p_.x[i]));
     }
-    ShearSample out;
-    auto& v = out.values;
-    std::size_t k = 0;
-    v[k++] = s.strain_rate * now_;
-    v[k++] = pt(0, 0); v[k++] = pt(1, 1); v[k++] = pt(2, 2);
-    v[k++] = pt(0, 1); v[k++] = pt(1, 0); v[k++] = pt(0, 2); v[k++] = pt(2, 0);
-    v[k++] = pt(1, 2); v[k++] = pt(2, 1);
-    v[k++] = pk(0, 0); v[k++] = pk(1, 1); v[k++] = pk(2, 2);
-    v[k++] = pk(0, 1); v[k++] = pk(0, 2); v[k++] = pk(1, 2);
-    v[k++] = T(0, 0); v[k++] = T(1, 1); v[k++] = T(2, 2); v[k++] = T(0, 1);
-    v[k++] = 0.0;  // T_rot
-    v[k++] = 0.0;  // contacts_per_particle
-    v[k++] = 0.0;  // mean_overlap_over_d
-    v[k++] = 0.0;  // max_overlap_over_d
-    v[k++] = 0.5 * w.kinetic_integral.trace() / w.duration;
-    v[k++] = 0.0;  // ke_rotational
-    v[k++] = momentum[0]; v[k++] = momentum[1]; v[k++] = momentum[2];
-    v[k++] = box_.offset();
-    v[k++] = now_;
-    return out;
+    ShearSample::SampleParts parts;  // rigid spheres: no rotation, no contacts, no overlaps
+    parts.strain = s.strain_rate * now_;
+    parts.total = pt;
+    parts.kinetic = pk;
+    parts.temperature = T;
+    parts.ke_translational = 0.5 * w.kinetic_integral.trace() / w.duration;
+    parts.momentum = momentum;
+    parts.lees_edwards_offset = box_.offset();
+    parts.time = now_;
+    return ShearSample::from_parts(parts);
   }
 
   /// Fluctuation energy sum m C^2 / 2, C = v - u(y), at the current time. Over a window it obeys

@@ -103,25 +103,58 @@ struct ShearSample {
     const Mat3 pt = (kin + tally.contact_stress_sum) / V / s.stress;
     const Mat3 T = kin / mass / s.temperature;
 
+    SampleParts parts;
+    parts.strain = s.strain_rate * time;
+    parts.total = pt;
+    parts.kinetic = pk;
+    parts.temperature = T;
+    parts.t_rot = rot / (3.0 * mass) / s.temperature;
+    parts.contacts_per_particle = free ? 2.0 * tally.contacts / static_cast<double>(free) : 0.0;
+    parts.mean_overlap_over_d = tally.contacts ? tally.overlap_sum / tally.contacts / s.diameter : 0.0;
+    parts.max_overlap_over_d = tally.overlap_max / s.diameter;
+    parts.ke_translational = 0.5 * kin.trace();
+    parts.ke_rotational = ke_rot;
+    parts.momentum = momentum;
+    parts.lees_edwards_offset = box.offset();
+    parts.time = time;
+    return from_parts(parts);
+  }
+
+  /// What one sample holds, already in the scales of ShearScales (tensors non-dimensional).
+  struct SampleParts {
+    double strain = 0.0;
+    Mat3 total = Mat3::Zero(), kinetic = Mat3::Zero(), temperature = Mat3::Zero();
+    double t_rot = 0.0, contacts_per_particle = 0.0, mean_overlap_over_d = 0.0, max_overlap_over_d = 0.0;
+    double ke_translational = 0.0, ke_rotational = 0.0;
+    Vec3 momentum = Vec3::Zero();
+    double lees_edwards_offset = 0.0, time = 0.0;
+  };
+
+  /// The one place that lays the columns out in kSampleColumns' order (every engine samples
+  /// through it: the soft engine's measure(), the event-driven engine's sample()).
+  static ShearSample from_parts(const SampleParts& q) {
     ShearSample out;
     auto& v = out.values;
     std::size_t k = 0;
-    v[k++] = s.strain_rate * time;
+    const Mat3& pt = q.total;
+    const Mat3& pk = q.kinetic;
+    const Mat3& T = q.temperature;
+    v[k++] = q.strain;
     v[k++] = pt(0, 0); v[k++] = pt(1, 1); v[k++] = pt(2, 2);
     v[k++] = pt(0, 1); v[k++] = pt(1, 0); v[k++] = pt(0, 2); v[k++] = pt(2, 0);
     v[k++] = pt(1, 2); v[k++] = pt(2, 1);
     v[k++] = pk(0, 0); v[k++] = pk(1, 1); v[k++] = pk(2, 2);
     v[k++] = pk(0, 1); v[k++] = pk(0, 2); v[k++] = pk(1, 2);
     v[k++] = T(0, 0); v[k++] = T(1, 1); v[k++] = T(2, 2); v[k++] = T(0, 1);
-    v[k++] = rot / (3.0 * mass) / s.temperature;
-    v[k++] = free ? 2.0 * tally.contacts / static_cast<double>(free) : 0.0;
-    v[k++] = tally.contacts ? tally.overlap_sum / tally.contacts / s.diameter : 0.0;
-    v[k++] = tally.overlap_max / s.diameter;
-    v[k++] = 0.5 * kin.trace();
-    v[k++] = ke_rot;
-    v[k++] = momentum[0]; v[k++] = momentum[1]; v[k++] = momentum[2];
-    v[k++] = box.offset();
-    v[k++] = time;
+    v[k++] = q.t_rot;
+    v[k++] = q.contacts_per_particle;
+    v[k++] = q.mean_overlap_over_d;
+    v[k++] = q.max_overlap_over_d;
+    v[k++] = q.ke_translational;
+    v[k++] = q.ke_rotational;
+    v[k++] = q.momentum[0]; v[k++] = q.momentum[1]; v[k++] = q.momentum[2];
+    v[k++] = q.lees_edwards_offset;
+    v[k++] = q.time;
     return out;
   }
 
