@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Do two `bagnold` binaries give the same results bit for bit?
 
-Runs every point of every experiment's chosen profile (default: quick) and a few scenes of its
-own (walls, gravity, fixed particles, two threads) with both binaries, and compares the final
+Runs every point of every experiment's chosen profile (default: quick), the example scenes and
+gravity piles on walls of its own (four law pairs, side walls, one sliding, a bumpy base, one
+and two threads) with both binaries, and compares the final
 x, v, w and the summary's steady values exactly. A refactor that promises unchanged results
 proves it with this:
 
@@ -27,49 +28,59 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "engine" / "python"))
 from bagnold_pipeline import config, sweep  # noqa: E402
 
-# Scenes the experiments do not cover: plane walls, gravity, fixed particles, an open axis.
-PILE = """
-[scene]
-name = "gravity pile on a wall over fixed spheres"
-[particles]
-{particles}
+# Scenes the experiments do not cover: four gravity piles on a floor and two side walls (one
+# sliding) over a bumpy base of fixed spheres, x periodic, y and z closed, one per law pair that
+# makes walls differ (the piles of the walls refactor's check), and the example scenes.
+WALLS = """
 [box]
 boundary = "explicit"
 lo = [0.0, 0.0, 0.0]
-length = [6.0, 12.0, 6.0]
-periodic = [true, false, true]
+length = [6.0, 12.0, 4.0]
+periodic = [true, false, false]
 [[wall]]
 point = [0.0, 0.0, 0.0]
 normal = [0.0, 1.0, 0.0]
+[[wall]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+velocity = [0.05, 0.0, 0.0]
+[[wall]]
+point = [0.0, 0.0, 4.0]
+normal = [0.0, 0.0, -1.0]
 [body]
-gravity = [0.3, -1.0, 0.0]
-[contact]
-normal = "linear"
-restitution = 0.7
-stiffness = 2.0e4
-tangential = "spring"
-friction = 0.4
+gravity = [0.35, -1.0, 0.0]
 [run]
-time = 4.0
+time = 20.0
 [measure]
 every = 50
 """
 
+LAWS = {
+    "linear_spring": 'normal = "linear"\nrestitution = 0.7\nstiffness = 2.0e4\ntangential = "spring"\nfriction = 0.5',
+    "wb_smooth": 'normal = "walton_braun"\nrestitution = 0.8\nstiffness = 2.0e4',
+    "hertz_mindlin": 'normal = "hertz"\nrestitution = 0.8\nyoungs_modulus = 1.0e6\npoisson_ratio = 0.3\n'
+                     'tangential = "spring"\nfriction = 0.4',
+    "hertz_md": 'normal = "hertz"\nrestitution = 0.8\nyoungs_modulus = 1.0e6\npoisson_ratio = 0.3\n'
+                'tangential = "mindlin_deresiewicz"\nfriction = 0.4',
+}
 
-def pile_scene() -> str:
+
+def pile_scene(law: str, seed: int = 3) -> str:
+    rng = np.random.default_rng(seed)
     rows = []
-    for i in range(6):          # a base of fixed spheres
-        for k in range(6):
-            rows.append(f"[[particles.list]]\nposition = [{i + 0.5}, 0.5, {k + 0.5}]\ndiameter = 1.0\n"
+    for ix in range(6):          # the bumpy base on the floor
+        for iz in range(4):
+            rows.append(f"[[particles.list]]\nposition = [{ix + 0.5}, 0.5, {iz + 0.5}]\ndiameter = 1.0\n"
                         "density = 1.0\nfixed = true")
-    rng = np.random.default_rng(3)
-    for layer in range(4):      # loose free spheres above it
-        for i in range(3):
-            for k in range(3):
-                x = [2.0 * i + 1.0 + 0.2 * rng.uniform(), 2.0 + 2.0 * layer, 2.0 * k + 1.0]
-                rows.append(f"[[particles.list]]\nposition = [{x[0]!r}, {x[1]!r}, {x[2]!r}]\ndiameter = 1.0\n"
+    for iy in range(4):          # 60 free spheres of mixed sizes, spinning, some touching the walls
+        for ix in range(5):
+            for iz in range(3):
+                x = [0.6 + 1.15 * ix, 1.8 + 1.2 * iy, 0.55 + 1.4 * iz] + rng.uniform(-0.05, 0.05, 3)
+                v, w = rng.uniform(-0.3, 0.3, 3), rng.uniform(-1.0, 1.0, 3)
+                rows.append(f"[[particles.list]]\nposition = {list(map(float, x))}\nvelocity = {list(map(float, v))}\n"
+                            f"angular_velocity = {list(map(float, w))}\ndiameter = {float(rng.uniform(0.9, 1.05))}\n"
                             "density = 1.0")
-    return PILE.replace("[particles]\n{particles}\n", "\n".join(rows) + "\n")
+    return "\n".join(rows) + "\n" + WALLS + "[contact]\n" + LAWS[law] + "\n"
 
 
 def scenes(profile: str, only: list[str] | None = None) -> list[tuple[str, str, list[str]]]:
@@ -81,9 +92,12 @@ def scenes(profile: str, only: list[str] | None = None) -> list[tuple[str, str, 
             continue
         for p in sweep.resolve(exp, profile):
             out.append((f"{exp.name}/{p.id}", p.text, []))
-    pile = pile_scene()
-    out.append(("own/pile", pile, []))
-    out.append(("own/pile-2-threads", pile, ["--threads", "2"]))
+    for law in LAWS:
+        pile = pile_scene(law)
+        out.append((f"own/pile_{law}", pile, []))
+        out.append((f"own/pile_{law}-2-threads", pile, ["--threads", "2"]))
+    for example in sorted((ROOT / "engine" / "examples").glob("*.toml")):
+        out.append((f"example/{example.stem}", example.read_text(), []))
     sheared = next((t for n, t, _ in out if n.startswith("fig4")), None)  # frictional, sheared
     if sheared:
         out.append(("own/fig4-first-point-2-threads", sheared, ["--threads", "2"]))
