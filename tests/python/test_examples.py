@@ -69,3 +69,20 @@ def test_a_wall_of_another_material_gives_its_own_restitution(bagnold_exe, tmp_p
     assert v[1] == pytest.approx(0.6, rel=5e-3)
     assert v[0] == 0.0 and v[2] == 0.0
     assert s["walls"][0]["laws"].count("e=0.6") == 1
+
+
+def test_the_chute_starts_to_flow_down_the_slope_over_its_base(bagnold_exe, tmp_path):
+    s, out = run(bagnold_exe, tmp_path, EXAMPLES / "chute.toml")
+    assert s["n_particles"] == 330 and s["profiles"]["samples"] == s["n_samples_steady"]
+    with h5py.File(out) as f:
+        y, rho = f["profiles/rho/y"][:], f["profiles/rho/value"][:]
+        ux, nu = f["profiles/u_x/value"][:], f["profiles/nu/value"][:]
+        v, fixed_y = f["final/v"][:], f["final/x"][:30, 1]
+    # the base stays where it was put, and every free sphere's mass is in the profile
+    assert np.all(fixed_y == 0.5) and np.all(v[:30] == 0.0)
+    assert abs(rho.sum() * (y[1] - y[0]) - 300 * np.pi / 6 / 60.0) < 1e-12
+    # "starts to flow": down the slope, faster away from the base (no-slip at a rough base)
+    layer = nu > 0.3
+    low, high = y[layer].min(), y[layer].max()
+    assert v[30:, 0].mean() > 0.05
+    assert ux[layer & (y > 0.5 * (low + high))].mean() > ux[layer & (y < 0.5 * (low + high))].mean() > 0

@@ -77,6 +77,9 @@ DELETE = object()
 HERTZ = {"contact.normal": "hertz", "contact.k_star": DELETE, "contact.youngs_modulus": 1.0e5}
 SPRING = {"contact.tangential": "spring", "contact.friction": 0.5}
 WALTON_BRAUN = {"contact.normal": "walton_braun"}
+# a base below the floor (fixed spheres never meet walls) and a fill high above the sphere
+BASE = {"particles.base": {"count": 4, "diameter": 0.005, "density": 2500.0, "y": -0.0025}}
+FILL = {"particles.fill": [{"count": 2, "diameter": 0.005, "density": 2500.0, "from": 0.5, "to": 0.9}]}
 CYLINDER = {"wall[].shape": "cylinder", "wall[].point": DELETE, "wall[].normal": DELETE,
             "wall[].centre": [0.0, -0.2, 0.0], "wall[].radius": 0.1}
 EXPLICIT_HERTZ = {"contact.normal": "hertz", "contact.stiffness": DELETE, "contact.youngs_modulus": 1.0e7,
@@ -103,6 +106,17 @@ PROBES = [
     ("particles.list[].diameter", "explicit", 0.005, {}),
     ("particles.list[].density", "explicit", 2000.0, {}),
     ("particles.list[].fixed", "explicit", False, {}),
+    ("particles.base", "explicit", {"count": 4, "diameter": 0.005, "density": 2500.0, "y": -0.0025}, {}),
+    ("particles.base.count", "explicit", 3, BASE),
+    ("particles.base.diameter", "explicit", 0.004, BASE),
+    ("particles.base.density", "explicit", 1000.0, BASE),
+    ("particles.base.y", "explicit", -0.003, BASE),
+    ("particles.fill", "explicit", [{"count": 2, "diameter": 0.005, "density": 2500.0, "from": 0.5, "to": 0.9}], {}),
+    ("particles.fill[].count", "explicit", 3, FILL),
+    ("particles.fill[].diameter", "explicit", 0.004, FILL),
+    ("particles.fill[].density", "explicit", 1000.0, FILL),
+    ("particles.fill[].from", "explicit", 0.6, FILL),
+    ("particles.fill[].to", "explicit", 0.8, FILL),
     ("box.boundary", "sheared", "lees_edwards", {}),
     ("box.boundary", "periodic", "periodic", {}),
     ("box.boundary", "explicit", "explicit", {}),

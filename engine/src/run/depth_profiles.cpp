@@ -8,8 +8,10 @@ namespace bagnold {
 
 namespace {
 
-DepthGrid grid_over(const Box<3>& box, double spacing) {
-  const double lo = box.lo()[1], hi = box.lo()[1] + box.length()[1];
+// The box's y extent and a cutoff beyond each end: a sphere sunk into a sparse base spreads its
+// mass below the box's bottom, and all of it must land on the grid (mass is conserved exactly).
+DepthGrid grid_over(const Box<3>& box, double spacing, double cutoff) {
+  const double lo = box.lo()[1] - cutoff, hi = box.lo()[1] + box.length()[1] + cutoff;
   const auto n = static_cast<std::size_t>(std::ceil((hi - lo) / spacing));
   return {lo + 0.5 * spacing, spacing, n};
 }
@@ -50,7 +52,7 @@ constexpr Named kQuantities[] = {
 }  // namespace
 
 DepthProfiles::DepthProfiles(const SceneConfig& sc, const Box<3>& box, std::int64_t steady_samples)
-    : grid_(grid_over(box, sc.profile.spacing * sc.reference_diameter())),
+    : grid_(grid_over(box, sc.profile.spacing * sc.reference_diameter(), sc.profile.cutoff * sc.reference_diameter())),
       kernel_(sc.profile.width * sc.reference_diameter(), sc.profile.cutoff * sc.reference_diameter()),
       area_(box.length()[0] * box.length()[2]),
       expected_(std::max<std::int64_t>(1, steady_samples)) {

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "bagnold/init/packing.hpp"
+#include "bagnold/init/random_placement.hpp"
 #include "bagnold/scene/strict_table.hpp"
 
 namespace bagnold {
@@ -29,6 +30,50 @@ double sphere_mass(double diameter, double density, const std::string& key) {
   return m;
 }
 
+// [particles.base] and [[particles.fill]], in that order after the listed particles, each clear of
+// everything before it (init/random_placement.hpp); seeded streams of scene.seed, one per table.
+void add_generated(const SceneConfig& sc, InitialState& st) {
+  PlacedSpheres placed;
+  for (std::size_t i = 0; i < st.particles.size(); ++i) {
+    placed.x.push_back(st.particles.x[i]);
+    placed.radius.push_back(st.particles.radius[i]);
+  }
+  // free spheres start clear of every wall (a wall's touch() reports any overlap); fixed base
+  // spheres never meet walls (the wall pass skips them), so they may sit on or in a floor
+  const PlacementRule clear_of_walls = [&](const Vec3& x, double r) {
+    for (const auto& w : st.walls) {
+      WallContact<3> c{};
+      if (std::visit([&](const auto& shape) { return touch(shape, x, r, st.box, c); }, w)) return false;
+    }
+    return true;
+  };
+  const auto add = [&](std::size_t from, double diameter, double density, bool fixed, const std::string& key) {
+    const double m = sphere_mass(diameter, density, key);
+    for (std::size_t k = from; k < placed.x.size(); ++k) st.particles.add(placed.x[k], Vec3::Zero(), 0.5 * diameter, m, 0, fixed);
+  };
+  if (sc.base) {
+    const std::size_t from = placed.x.size();
+    if (!random_monolayer(placed, st.box, sc.base->count, 0.5 * sc.base->diameter, sc.base->y, sc.seed ^ 0xba5eULL)) {
+      throw SceneError(fmt::format("scene key `particles.base.count` = {}: only {} fixed spheres of diameter {:g} fit "
+                                   "at random in the base plane (random sequential addition jams near an area "
+                                   "fraction of 0.547); lower the count or widen the box",
+                                   sc.base->count, placed.x.size() - from, sc.base->diameter));
+    }
+    add(from, sc.base->diameter, sc.base->density, true, "particles.base");
+  }
+  for (std::size_t f = 0; f < sc.fills.size(); ++f) {
+    const FillSpec& fs = sc.fills[f];
+    const std::size_t from = placed.x.size();
+    if (!random_fill(placed, st.box, fs.count, 0.5 * fs.diameter, fs.y_from, fs.y_to, sc.seed + 0x9e37ULL * (f + 1),
+                     clear_of_walls)) {
+      throw SceneError(fmt::format("scene key `particles.fill[{}].count` = {}: only {} spheres found room with centres in "
+                                   "[{:g}, {:g}] (`from`, `to`); lower the count or raise `to` (and the box)",
+                                   f, fs.count, placed.x.size() - from, fs.y_from, fs.y_to));
+    }
+    add(from, fs.diameter, fs.density, false, fmt::format("particles.fill[{}]", f));
+  }
+}
+
 InitialState explicit_state(const SceneConfig& sc) {
   InitialState st;
   st.box = Box<3>(to_vec(sc.box_lo), to_vec(sc.box_length), sc.periodic);
@@ -45,6 +90,7 @@ InitialState explicit_state(const SceneConfig& sc) {
       st.walls.push_back(PlaneWall<3>{to_vec(w.point), to_vec(w.normal), to_vec(w.velocity)});
     }
   }
+  add_generated(sc, st);
   st.gravity = to_vec(sc.gravity);
   return st;
 }

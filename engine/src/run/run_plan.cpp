@@ -216,7 +216,11 @@ RunPlan make_run_plan(const SceneConfig& sc, const InitialState& st, const Laws&
 void check_explicit_state(const SceneConfig& sc, const InitialState& st) {
   const auto& p = st.particles;
   const Box<3>& box = st.box;
-  const auto entry = [](std::size_t i) { return fmt::format("particles.list[{}]", i); };
+  const std::size_t listed = sc.particle_list.size();
+  const auto entry = [listed](std::size_t i) {
+    return i < listed ? fmt::format("particles.list[{}]", i)
+                      : fmt::format("particles (generated, id {}: [particles.base] or [[particles.fill]])", i);
+  };
   if (std::all_of(p.fixed.begin(), p.fixed.end(), [](auto f) { return f != 0; })) {
     throw SceneError("scene key `particles.list`: every particle is fixed, so nothing would move; give at least one "
                      "entry without `fixed = true`");

@@ -62,7 +62,11 @@ void apply_override(toml::table& root, const std::string& spec) {
 }  // namespace
 
 std::int64_t SceneConfig::total_count() const {
-  if (explicit_particles()) return static_cast<std::int64_t>(particle_list.size());
+  if (explicit_particles()) {
+    std::int64_t n = static_cast<std::int64_t>(particle_list.size()) + (base ? base->count : 0);
+    for (const auto& f : fills) n += f.count;
+    return n;
+  }
   std::int64_t n = 0;
   for (const auto& s : species) n += s.count;
   return n;
@@ -71,15 +75,21 @@ std::int64_t SceneConfig::total_count() const {
 double SceneConfig::reference_diameter() const {
   double sum = 0.0;
   if (explicit_particles()) {
+    // the free particles' number mean: a generated base is a boundary, not part of the flow
+    double n = 0.0;
     for (const auto& p : particle_list) sum += p.diameter;
-  } else {
-    for (const auto& s : species) sum += s.count * s.diameter;
+    for (const auto& f : fills) sum += static_cast<double>(f.count) * f.diameter;
+    n = static_cast<double>(particle_list.size());
+    for (const auto& f : fills) n += static_cast<double>(f.count);
+    return sum / n;
   }
+  for (const auto& s : species) sum += s.count * s.diameter;
   return sum / static_cast<double>(total_count());
 }
 
 double SceneConfig::reference_density() const {
-  return explicit_particles() ? particle_list.front().density : species.front().density;
+  if (!explicit_particles()) return species.front().density;
+  return particle_list.empty() ? fills.front().density : particle_list.front().density;
 }
 
 std::vector<std::array<double, 2>> SceneConfig::particle_kinds() const {
@@ -92,6 +102,8 @@ std::vector<std::array<double, 2>> SceneConfig::particle_kinds() const {
   };
   if (explicit_particles()) {
     for (const auto& p : particle_list) add(p.diameter, p.density);
+    for (const auto& f : fills) add(f.diameter, f.density);
+    if (base) add(base->diameter, base->density);
   } else {
     for (const auto& s : species) add(s.diameter, s.density);
   }
@@ -123,11 +135,39 @@ void parse_explicit(SceneConfig& c, StrictTable& parts, StrictTable& box, Strict
     t.reject_unknown();
     c.particle_list.push_back(p);
   }
-  if (c.particle_list.empty()) {
-    throw SceneError("scene key `particles.list`: boundary = \"explicit\" needs at least one [[particles.list]] entry");
-  }
   c.box_lo = vec3(box, "lo", std::nullopt);
   c.box_length = vec3(box, "length", std::nullopt);
+  if (parts.has("base")) {
+    StrictTable t = parts.table("base");
+    BaseSpec b;
+    b.count = t.integer_in("count", 1, 10'000'000);
+    b.diameter = t.number_in("diameter", 0.0, kInf, std::nullopt, true, true);
+    b.density = t.number_in("density", 0.0, kInf, std::nullopt, true, true);
+    b.y = t.number("y", c.box_lo[1] + 0.5 * b.diameter);
+    if (!std::isfinite(b.y)) throw SceneError(fmt::format("scene key `{}`: must be finite", t.name("y")));
+    t.reject_unknown();
+    c.base = b;
+  }
+  for (auto& t : parts.tables("fill")) {
+    FillSpec f;
+    f.count = t.integer_in("count", 1, 10'000'000);
+    f.diameter = t.number_in("diameter", 0.0, kInf, std::nullopt, true, true);
+    f.density = t.number_in("density", 0.0, kInf, std::nullopt, true, true);
+    const double top = c.box_lo[1] + c.box_length[1] - 0.5 * f.diameter;
+    const double floor = c.base ? c.base->y + 0.5 * (c.base->diameter + f.diameter) : c.box_lo[1] + 0.5 * f.diameter;
+    f.y_from = t.number("from", floor);
+    f.y_to = t.number("to", top);
+    if (!(std::isfinite(f.y_from) && std::isfinite(f.y_to) && f.y_from <= f.y_to)) {
+      throw SceneError(fmt::format("scene keys `{}` = {} and `{}` = {}: need from <= to, both finite", t.name("from"),
+                                   f.y_from, t.name("to"), f.y_to));
+    }
+    t.reject_unknown();
+    c.fills.push_back(f);
+  }
+  if (c.particle_list.empty() && c.fills.empty()) {
+    throw SceneError("scene key `particles.list`: boundary = \"explicit\" needs at least one [[particles.list]] entry "
+                     "or [[particles.fill]] table (free particles)");
+  }
   for (int d = 0; d < 3; ++d) {
     if (!(c.box_length[d] > 0.0)) {
       throw SceneError(fmt::format("scene key `box.length` = [{}, {}, {}]: every side must be positive",
@@ -146,6 +186,8 @@ void parse_walls(SceneConfig& c, StrictTable& top) {
   const ContactSpec& k = c.contact;
   double r_max = 0.0;
   for (const auto& p : c.particle_list) r_max = std::max(r_max, 0.5 * p.diameter);
+  for (const auto& f : c.fills) r_max = std::max(r_max, 0.5 * f.diameter);
+  if (c.base) r_max = std::max(r_max, 0.5 * c.base->diameter);
   for (auto& w : top.tables("wall")) {
     WallSpec ws;
     ws.shape = w.choice("shape", {"plane", "cylinder"}, "plane");
@@ -267,13 +309,15 @@ SceneConfig parse_scene(const std::string& toml_text, const std::vector<std::str
     c.order = parts.choice("order", {"auto", "packing", "layers"}, "auto");
   }
   if (c.explicit_particles()) {
-    const std::string needs = "box.boundary = \"explicit\" takes every particle from [[particles.list]]";
+    const std::string needs =
+        "box.boundary = \"explicit\" takes its particles from [[particles.list]], [particles.base] and [[particles.fill]]";
     parts.reject_unknown({{"count", needs}, {"diameter", needs}, {"density", needs}, {"species", needs},
                           {"solids_fraction", needs}, {"velocity_fluctuation", needs}, {"order", needs}});
   } else {
     const std::string per_species = "with [[particles.species]] each species gives its own count, diameter and density";
+    const std::string needs_explicit = fmt::format("needs box.boundary = \"explicit\" (here \"{}\")", c.boundary);
     parts.reject_unknown({{"count", per_species}, {"diameter", per_species}, {"density", per_species},
-                          {"list", fmt::format("needs box.boundary = \"explicit\" (here \"{}\")", c.boundary)}});
+                          {"list", needs_explicit}, {"base", needs_explicit}, {"fill", needs_explicit}});
   }
 
   const auto aspect = c.explicit_particles() ? std::vector<double>{1.0, 1.0, 1.0}

@@ -30,6 +30,23 @@ struct ParticleSpec {
 
 /// A [[wall]] entry. Its material keys are optional; each one not given takes the particles'
 /// [contact] value (laws_from_scene.cpp builds the wall's laws from them).
+/// [particles.base]: a rough base of fixed spheres, a random monolayer (init/random_placement.hpp).
+struct BaseSpec {
+  std::int64_t count = 0;
+  double diameter = 1.0;
+  double density = 1.0;
+  double y = 0.0;  ///< height of the centres (default: resting on the box's bottom, lo_y + d/2)
+};
+
+/// [[particles.fill]]: free spheres placed at random, clear of each other and of everything
+/// before them, with centres in [y_from, y_to]; at rest.
+struct FillSpec {
+  std::int64_t count = 0;
+  double diameter = 1.0;
+  double density = 1.0;
+  double y_from = 0.0, y_to = 0.0;
+};
+
 struct WallSpec {
   std::string shape = "plane";                  ///< plane | cylinder (axis along z)
   std::array<double, 3> point{};                ///< plane: a point of it
@@ -77,6 +94,8 @@ struct SceneConfig {
 
   std::vector<SpeciesSpec> species;       ///< generated packings (count/diameter/density)
   std::vector<ParticleSpec> particle_list; ///< explicit particles (boundary = "explicit")
+  std::optional<BaseSpec> base;            ///< explicit scenes: a generated base of fixed spheres
+  std::vector<FillSpec> fills;             ///< explicit scenes: generated free spheres
   double solids_fraction = 0.0;
   double velocity_fluctuation = 0.5;  ///< rms, units of shear_rate * diameter (or absolute if no shear)
   /// Slot (and id) order of the generated particles: "packing" (the packer's), "layers" (by
