@@ -83,25 +83,35 @@ RunPlan make_run_plan(const SceneConfig& sc, const InitialState& st, const Laws&
   // unloading stiffness as 1/e^2) while its stiffest spring still oscillates fast: the step must
   // resolve that spring's half period pi / omega with 5 steps too (omega dt <= 0.63, inside the
   // damped explicit scheme's stability bound 2 (sqrt(1 + zeta^2) - zeta) >= 0.83 for zeta <= 1).
-  const double stiffest = std::visit(
-      [](const auto& law) {
-        using L = std::decay_t<decltype(law)>;
-        if constexpr (std::is_same_v<L, LinearSpringDashpot>) return law.k();
-        if constexpr (std::is_same_v<L, WaltonBraun>) return law.k2;
-        return 0.0;  // Hertz, and Walton-Braun with a speed-dependent unloading: t_c covers them
-      },
-      laws.normal);
-  if (stiffest > 0.0) {
-    double m_min = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < st.particles.size(); ++i) m_min = std::min(m_min, st.particles.mass[i]);
-    const double half_period = std::acos(-1.0) * std::sqrt(0.5 * m_min / stiffest);  // m_eff of two lightest
+  const auto stiffest = [](const NormalLaw& normal) {
+    return std::visit(
+        [](const auto& law) {
+          using L = std::decay_t<decltype(law)>;
+          if constexpr (std::is_same_v<L, LinearSpringDashpot>) return law.k();
+          if constexpr (std::is_same_v<L, WaltonBraun>) return law.k2;
+          return 0.0;  // Hertz, and Walton-Braun with a speed-dependent unloading: t_c covers them
+        },
+        normal);
+  };
+  double m_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < st.particles.size(); ++i) m_min = std::min(m_min, st.particles.mass[i]);
+  // pairs: m_eff of the two lightest; a wall is a partner of infinite mass (m_eff = m)
+  const auto check_swing = [&](double k, double m_eff, const std::string& key, double e) {
+    if (!(k > 0.0)) return;
+    const double half_period = std::acos(-1.0) * std::sqrt(m_eff / k);
     if (plan.dt > half_period / (sc.allow_unsafe_dt ? 1.0 : 5.0)) {
       throw SceneError(fmt::format(
-          "scene key `contact.restitution` = {:g}: so inelastic that a contact lasts {:g} while its stiffest spring "
-          "(k = {:g}) swings in {:g}; dt = {:g} would not resolve the swing and the integration goes unstable: "
-          "raise the restitution or give run.dt",
-          sc.contact.restitution, t_c, stiffest, half_period, plan.dt));
+          "scene key `{}` = {:g}: so inelastic that a contact lasts long while its stiffest spring (k = {:g}) swings "
+          "in {:g}; dt = {:g} would not resolve the swing and the integration goes unstable: raise the restitution "
+          "or give run.dt",
+          key, e, k, half_period, plan.dt));
     }
+  };
+  check_swing(stiffest(laws.normal), 0.5 * m_min, "contact.restitution", sc.contact.restitution);
+  for (std::size_t w = 0; w < laws.walls.size(); ++w) {
+    const double e_w = sc.walls[w].restitution ? *sc.walls[w].restitution : sc.contact.restitution;
+    check_swing(stiffest(laws.walls[w].normal), m_min,
+                sc.walls[w].restitution ? fmt::format("wall[{}].restitution", w) : std::string("contact.restitution"), e_w);
   }
   if (sc.contact.tangential == "spring" && sc.contact.normal != "hertz") {
     // A sphere's sticking contact oscillates with the reduced mass 2/7 m_eff (rotation included),
