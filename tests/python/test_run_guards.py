@@ -2,27 +2,16 @@
 refused before they take memory they cannot have, and normalised where a value is extreme but
 meaningful. The refused bad inputs are rows of bad_inputs.toml; these need more than a row."""
 import json
+import pathlib
 import resource
 import subprocess
 
 import h5py
 import numpy as np
 
-SHEAR = """
-[particles]
-count = 64
-diameter = 1.0
-density = 1.0
-solids_fraction = 0.3
-[box]
-shear_rate = 1.0
-[contact]
-normal = "linear"
-restitution = 0.8
-k_star = 1.0e4
-[run]
-strain = 0.2
-"""
+# the example sheared cell, cut short (its own comments say what it is)
+SHEAR = (pathlib.Path(__file__).resolve().parents[2] / "engine" / "examples" / "sheared_smooth.toml").read_text()
+SHORT = ["--set", "run.strain=0.2", "--set", "measure.transient_strain=0.0"]
 
 # one sphere falling onto a plane wall
 WALL = """
@@ -66,7 +55,7 @@ def wall_scene(v=-1.0, normal="[0.0, 1.0, 0.0]", wall_v=0.0, law="linear", stiff
 
 
 def test_a_run_with_no_sample_is_run_and_warned(bagnold_exe, tmp_path):
-    r, s, _ = run(bagnold_exe, tmp_path, SHEAR, "--set", "measure.every=100000")
+    r, s, _ = run(bagnold_exe, tmp_path, SHEAR, *SHORT, "--set", "measure.every=100000")
     assert r.returncode == 0, r.stderr
     assert s["steady"] == {} and s["n_samples"] == 0
     assert any("steady table is empty" in w and "measure.every = 100000" in w for w in s["warnings"])
@@ -75,17 +64,17 @@ def test_a_run_with_no_sample_is_run_and_warned(bagnold_exe, tmp_path):
 
 def test_a_checkpoint_cadence_beyond_the_run_is_warned(bagnold_exe, tmp_path):
     ckpt = tmp_path / "c.ckpt"
-    r, s, _ = run(bagnold_exe, tmp_path, SHEAR, "--set", "run.checkpoint_every=1000000", "--checkpoint", ckpt)
+    r, s, _ = run(bagnold_exe, tmp_path, SHEAR, *SHORT, "--set", "run.checkpoint_every=1000000", "--checkpoint", ckpt)
     assert r.returncode == 0, r.stderr
     assert not ckpt.exists()
     assert any("no checkpoint will be written" in w for w in s["warnings"])
 
 
 def test_more_particles_than_the_memory_limit_is_refused_before_packing(bagnold_exe, tmp_path):
-    # 10 million spheres need ~10 GB by the run plan's estimate; with the address space limited
+    # 10 million spheres need ~14 GB by the run plan's measured 1.4 kB each; with the address space limited
     # to 2 GB the run must be refused by name, not die in bad_alloc half-way through packing
     limit = 2 * 1024 ** 3
-    r, s, _ = run(bagnold_exe, tmp_path, SHEAR, "--set", "particles.count=10000000",
+    r, s, _ = run(bagnold_exe, tmp_path, SHEAR, *SHORT, "--set", "particles.count=10000000",
                   preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_AS, (limit, limit)))
     assert r.returncode == 2, r.stderr
     assert "`particles.count`" in r.stderr and "GB" in r.stderr and s is None

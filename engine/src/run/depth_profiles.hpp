@@ -9,8 +9,9 @@
 // average is that of the sums (so u = <j> / <rho> and the kinetic stress is taken about that
 // mean flow, Goldhirsch 2010): each field is computed from the summed snapshots of all steady
 // samples, and its standard error from the same field of `batches` consecutive batches of them,
-// stderr = sd(batch values) / sqrt(B) with B - 1 dof (batches longer than the correlation time
-// assumed; state-of-the-art chute profiles give none, Weinhart et al. 2012).
+// stderr = sd(batch values) / sqrt(B) with B - 1 dof, which assumes batches longer than the
+// correlation time (not yet calibrated against seed ensembles; the Weinhart et al. 2012
+// reference profiles carry no error at all).
 #include <nlohmann/json.hpp>
 
 #include <string>

@@ -18,10 +18,10 @@ namespace bagnold {
 
 namespace {
 
-/// Memory per particle of a run, an upper estimate: the particle arrays (~200 B), a half Verlet
-/// list of ~8 pairs with images and history (~300 B), cells, thread buffers and the packer's
-/// scratch. Used only to refuse counts that cannot fit, never to size anything.
-constexpr double kBytesPerParticle = 1024.0;
+/// Memory per particle of a run: measured 1.37e3 B (slope of the maximum RSS against N, dense
+/// frictional cells: reports/performance/README.md, "Memory"), rounded up. Used only to refuse
+/// counts that cannot fit, never to size anything.
+constexpr double kBytesPerParticle = 1400.0;
 
 /// The largest step count: steps are counted in int64 and compared with step times in double,
 /// which is exact up to 2^53.
